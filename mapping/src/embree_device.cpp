@@ -1,0 +1,41 @@
+#include "embree_device.h"
+
+#include <polyfab/vdbcore/error.h>
+
+namespace polyfab::mapping::detail {
+
+namespace {
+void onError(void* user, RTCError code, const char* message) {
+  auto* last = static_cast<std::string*>(user);
+  *last = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+}
+thread_local std::string tLastError;
+}  // namespace
+
+Device::Device() {
+  mDevice = rtcNewDevice("threads=1,set_affinity=0");
+  if (!mDevice) throw GeometryError("could not create an Embree device (rtcNewDevice failed)");
+  rtcSetDeviceErrorFunction(mDevice, onError, &tLastError);
+}
+
+Device::~Device() {
+  if (mDevice) rtcReleaseDevice(mDevice);
+}
+
+void Device::check(const char* what) const {
+  if (!tLastError.empty()) {
+    std::string message = std::string(what) + ": " + tLastError;
+    tLastError.clear();
+    throw GeometryError(message);
+  }
+}
+
+Scene::Scene(const Device& device) : mScene(rtcNewScene(device.get())) {
+  device.check("rtcNewScene");
+}
+
+Scene::~Scene() {
+  if (mScene) rtcReleaseScene(mScene);
+}
+
+}  // namespace polyfab::mapping::detail

@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests locate ../shared/data relative to the source tree and skip where it is absent.
+set(POLYFAB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared third-party test pairs")
+set(POLYFAB_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+add_library(polyfab_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_common.cpp)
+target_include_directories(polyfab_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(polyfab_test_common PUBLIC polyfab::polyfab GTest::gtest polyfab_warnings)
+target_compile_definitions(polyfab_test_common PUBLIC
+  POLYFAB_SHARED_DATA="${POLYFAB_SHARED_DATA}" POLYFAB_TEST_DATA="${POLYFAB_TEST_DATA}"
+  POLYFAB_CLI="$<TARGET_FILE:polyfab_cli>")
+
+# One executable per module folder: tests/<module>/*_test.cpp
+function(polyfab_test_suite module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE polyfab_test_common GTest::gtest_main ${ARGN})
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+polyfab_test_suite(vdbcore OpenVDB::openvdb TBB::tbb)
+polyfab_test_suite(sweep OpenVDB::openvdb TBB::tbb)
+polyfab_test_suite(mapping)
+polyfab_test_suite(tools)
+if(TARGET test_tools)
+  add_dependencies(test_tools polyfab_cli)
+endif()
+
+add_subdirectory(consumer)

@@ -1,0 +1,1 @@
+# tests/consumer: configured by the consumer test

@@ -1,0 +1,44 @@
+// polyfab: decompose a model into fabricable pieces through its polycube map.
+#include <polyfab/vdbcore/error.h>
+
+#include <iostream>
+#include <map>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"polyfab: split a 3D model into pieces that are easier to fabricate, through its "
+               "polycube map"};
+  app.set_version_flag("--version", std::string("polyfab ") + POLYFAB_VERSION);
+  app.require_subcommand(1);
+  std::map<CLI::App*, polyfab::cli::Runner> runners;
+  auto add = [&](const char* name, const char* help, auto adder) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    runners[sub] = adder(*sub);
+  };
+  add("info", "Read, validate and snap a model/polycube pair and report on it",
+      polyfab::cli::addInfoCommand);
+  add("example", "Write one of polyfab's synthetic model/polycube pairs",
+      polyfab::cli::addExampleCommand);
+  add("decompose", "Cut the polycube into cuboids and map them onto the model",
+      polyfab::cli::addDecomposeCommand);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+  } catch (const polyfab::Error& e) {
+    std::cerr << "polyfab: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "polyfab: error: out of memory (try a lower --resolution)\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "polyfab: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
