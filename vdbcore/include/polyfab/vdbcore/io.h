@@ -40,6 +40,11 @@ struct WriteOptions {
 void writeMesh(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
                const std::vector<std::vector<int>>& faces, const WriteOptions& options = {});
 
+/// @brief Write a volume mesh (tets or hexes, plus its points) as legacy ASCII VTK (.vtk) or
+///        MEDIT (.mesh), atomically.
+/// @throw InputError for another extension or a surface mesh; IoError when it cannot be written.
+void writeVolumeMesh(const std::filesystem::path& path, const Mesh& mesh);
+
 /// @brief Write @a writer's output to @a path atomically (temp file + fsync-free rename).
 /// @throw IoError when the temporary file cannot be created, the writer fails or the stream
 ///        reports an error; the temporary is removed and @a path is left untouched.
