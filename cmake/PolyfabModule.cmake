@@ -5,7 +5,7 @@ function(polyfab_module)
   cmake_parse_arguments(M "" "NAME" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target polyfab_${M_NAME})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-  add_library(${target} ${sources})
+  add_library(${target} STATIC ${sources})
   add_library(polyfab::${M_NAME} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${M_NAME} OUTPUT_NAME polyfab_${M_NAME})
   target_include_directories(${target}

@@ -5,7 +5,8 @@ include(GoogleTest)
 set(POLYFAB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared third-party test pairs")
 set(POLYFAB_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-add_library(polyfab_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_common.cpp)
+add_library(polyfab_test_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/test_common.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/common/voxels.cpp)
 target_include_directories(polyfab_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(polyfab_test_common PUBLIC polyfab::polyfab GTest::gtest polyfab_warnings)
 target_compile_definitions(polyfab_test_common PUBLIC

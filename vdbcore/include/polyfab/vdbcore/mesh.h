@@ -3,6 +3,7 @@
 /// @brief Plain mesh containers: a surface (polygons) or a volume (tetrahedra, hexahedra).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <string>
 #include <vector>

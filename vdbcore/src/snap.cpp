@@ -1,0 +1,346 @@
+#include <polyfab/vdbcore/error.h>
+#include <polyfab/vdbcore/snap.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace polyfab::vdbcore {
+
+namespace {
+
+const char kAxis[3] = {'x', 'y', 'z'};
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+struct Chart {
+  int axis = 0;
+  int sign = 1;
+  double coordinate = 0;
+  double area = 0;
+  std::vector<int> triangles;
+};
+
+int findRoot(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+// Charts: connected triangles (through shared edges) with the same dominant normal axis and sign.
+std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleChart) {
+  const auto& P = pair.polycubePoints;
+  const auto& T = pair.boundary;
+  const std::size_t n = T.size();
+  std::vector<int> dir(n, -1);  // axis*2 + (sign<0)
+  std::vector<double> area(n, 0);
+  for (std::size_t t = 0; t < n; ++t) {
+    Eigen::Vector3d nrm = (P[T[t][1]] - P[T[t][0]]).cross(P[T[t][2]] - P[T[t][0]]);
+    area[t] = 0.5 * nrm.norm();
+    if (!(area[t] > 0)) continue;
+    int axis;
+    nrm.cwiseAbs().maxCoeff(&axis);
+    dir[t] = axis * 2 + (nrm[axis] < 0 ? 1 : 0);
+  }
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::unordered_map<std::uint64_t, int> edgeOwner;
+  edgeOwner.reserve(n * 2);
+  for (std::size_t t = 0; t < n; ++t) {
+    if (dir[t] < 0) continue;
+    for (int i = 0; i < 3; ++i) {
+      std::uint32_t a = T[t][i], b = T[t][(i + 1) % 3];
+      std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      auto [it, inserted] = edgeOwner.emplace(key, int(t));
+      if (!inserted && dir[it->second] == dir[t]) {
+        int ra = findRoot(parent, it->second), rb = findRoot(parent, int(t));
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+  }
+  std::vector<Chart> charts;
+  std::vector<int> rootChart(n, -1);
+  triangleChart.assign(n, -1);
+  for (std::size_t t = 0; t < n; ++t) {
+    if (dir[t] < 0) continue;
+    int r = findRoot(parent, int(t));
+    if (rootChart[r] < 0) {
+      rootChart[r] = int(charts.size());
+      charts.push_back({dir[t] / 2, (dir[t] & 1) ? -1 : 1, 0, 0, {}});
+    }
+    triangleChart[t] = rootChart[r];
+    charts[rootChart[r]].triangles.push_back(int(t));
+  }
+  // Plane of a chart: area-weighted median of its triangles' centroid coordinates, robust to
+  // the few sliver triangles that straddle a polycube edge.
+  for (auto& c : charts) {
+    std::vector<std::pair<double, double>> samples;
+    for (int t : c.triangles) {
+      double coord = (P[T[t][0]][c.axis] + P[T[t][1]][c.axis] + P[T[t][2]][c.axis]) / 3.0;
+      samples.push_back({coord, area[t]});
+      c.area += area[t];
+    }
+    std::sort(samples.begin(), samples.end());
+    double acc = 0;
+    c.coordinate = samples.back().first;
+    for (const auto& [coord, a] : samples) {
+      acc += a;
+      if (acc >= 0.5 * c.area) {
+        c.coordinate = coord;
+        break;
+      }
+    }
+  }
+  return charts;
+}
+
+struct Cluster {
+  double coordinate = 0;
+  double spread = 0;
+  int charts = 0;
+};
+
+// Single-linkage clustering of chart planes along one axis; chartCluster gets each chart's cluster.
+std::vector<Cluster> clusterAxis(const std::vector<Chart>& charts, int axis, double tolerance,
+                                 std::vector<int>& chartCluster) {
+  std::vector<int> ids;
+  for (std::size_t c = 0; c < charts.size(); ++c)
+    if (charts[c].axis == axis) ids.push_back(int(c));
+  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+    return std::tie(charts[a].coordinate, a) < std::tie(charts[b].coordinate, b);
+  });
+  std::vector<Cluster> clusters;
+  std::size_t begin = 0;
+  while (begin < ids.size()) {
+    std::size_t end = begin + 1;
+    while (end < ids.size() &&
+           charts[ids[end]].coordinate - charts[ids[end - 1]].coordinate <= tolerance)
+      ++end;
+    double sumA = 0, sumC = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      sumA += charts[ids[i]].area;
+      sumC += charts[ids[i]].area * charts[ids[i]].coordinate;
+    }
+    Cluster cl;
+    cl.coordinate = sumA > 0 ? sumC / sumA : charts[ids[begin]].coordinate;
+    cl.charts = int(end - begin);
+    for (std::size_t i = begin; i < end; ++i) {
+      cl.spread = std::max(cl.spread, std::abs(charts[ids[i]].coordinate - cl.coordinate));
+      chartCluster[ids[i]] = int(clusters.size());
+    }
+    clusters.push_back(cl);
+    begin = end;
+  }
+  return clusters;
+}
+
+long long latticeOf(double coordinate, double offset, double scale) {
+  return std::llround((coordinate - offset) * scale);
+}
+
+// First pair of consecutive clusters (on any axis) landing on one integer, or {-1,-1}.
+std::pair<int, int> firstCollision(const std::array<std::vector<Cluster>, 3>& clusters,
+                                   const Eigen::Vector3d& offset, double scale, int& axisOut) {
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t i = 1; i < clusters[a].size(); ++i)
+      if (latticeOf(clusters[a][i].coordinate, offset[a], scale) ==
+          latticeOf(clusters[a][i - 1].coordinate, offset[a], scale)) {
+        axisOut = a;
+        return {int(i - 1), int(i)};
+      }
+  return {-1, -1};
+}
+
+// Smallest resolution (cells along the longest side) at which no two planes collide.
+long long smallestResolution(const std::array<std::vector<Cluster>, 3>& clusters,
+                             const Eigen::Vector3d& lo, double longest, long long limit) {
+  double gap = longest;
+  for (const auto& axis : clusters)
+    for (std::size_t i = 1; i < axis.size(); ++i)
+      gap = std::min(gap, axis[i].coordinate - axis[i - 1].coordinate);
+  long long r = std::max<long long>(1, (long long)std::ceil(longest / gap));
+  for (long long tries = 0; r <= limit && tries < 100000; ++r, ++tries) {
+    int axis;
+    if (firstCollision(clusters, lo, double(r) / longest, axis).first < 0) return r;
+  }
+  return -1;
+}
+
+bool allIntegral(const std::array<std::vector<Cluster>, 3>& clusters, double longest) {
+  for (const auto& axis : clusters)
+    for (const auto& c : axis)
+      if (std::abs(c.coordinate - std::round(c.coordinate)) > 1e-9 * std::max(1.0, longest))
+        return false;
+  return true;
+}
+
+}  // namespace
+
+SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
+  if (options.resolution < 0)
+    throw InputError("", 0, "resolution " + std::to_string(options.resolution) + " is negative",
+                     "give --resolution a positive number of cells along the longest side");
+  if (options.resolution > 0 && options.scale != 0)
+    throw InputError("", 0, "both a resolution and a scale were given", "give one of them");
+  if (options.scale < 0 || !std::isfinite(options.scale))
+    throw InputError("", 0, "scale " + num(options.scale) + " is not a positive number",
+                     "give --scale a positive factor");
+  if (options.resolution > options.maxResolution)
+    throw InputError("", 0,
+                     "resolution " + std::to_string(options.resolution) + " exceeds the maximum " +
+                         std::to_string(options.maxResolution),
+                     "give a smaller --resolution");
+  if (!(options.snapTolerance >= 0) || options.snapTolerance >= 0.5)
+    throw InputError("", 0, "snap tolerance " + num(options.snapTolerance) + " is out of range",
+                     "give --snap-tolerance in [0, 0.5) of the longest side");
+
+  const auto [lo, hi] = boundingBox(pair.polycubePoints);
+  const double longest = (hi - lo).maxCoeff();
+  if (!(longest > 0)) throw InputError(pair.polycubePath, 0, "the polycube is flat or empty");
+
+  SnappedPolycube out;
+  out.triangles = pair.boundary;
+  std::vector<int> triangleChart;
+  std::vector<Chart> charts = buildCharts(pair, triangleChart);
+  out.charts = int(charts.size());
+
+  // Axis alignment: every face vertex must lie near its chart's plane.
+  const auto& P = pair.polycubePoints;
+  for (std::size_t t = 0; t < out.triangles.size(); ++t) {
+    if (triangleChart[t] < 0) continue;
+    const Chart& c = charts[triangleChart[t]];
+    for (int v : out.triangles[t]) {
+      double d = std::abs(P[v][c.axis] - c.coordinate);
+      if (d > out.maxDeviation) {
+        out.maxDeviation = d;
+        out.worstFace = int(t);
+      }
+    }
+  }
+  if (out.maxDeviation > options.alignTolerance * longest) {
+    const Chart& c = charts[triangleChart[out.worstFace]];
+    throw InputError(pair.polycubePath, 0,
+                     "the polycube is not axis-aligned: boundary triangle " +
+                         std::to_string(out.worstFace + 1) + " deviates " + num(out.maxDeviation) +
+                         " (" + num(out.maxDeviation / longest * 100) + "% of the longest side) " +
+                         "from its plane " + kAxis[c.axis] + "=" + num(c.coordinate),
+                     "give a polycube whose faces are axis-aligned, or raise --align-tolerance");
+  }
+
+  std::vector<int> chartCluster(charts.size(), -1);
+  std::array<std::vector<Cluster>, 3> clusters;
+  for (int a = 0; a < 3; ++a) {
+    clusters[a] = clusterAxis(charts, a, options.snapTolerance * longest, chartCluster);
+    out.planesBefore[a] = std::size_t(std::count_if(
+        charts.begin(), charts.end(), [a](const Chart& c) { return c.axis == a; }));
+    if (clusters[a].size() < 2)
+      throw InputError(pair.polycubePath, 0,
+                       std::string("the polycube has fewer than two planes along ") + kAxis[a],
+                       "the polycube must be a closed axis-aligned solid");
+  }
+
+  // Lattice transform.
+  const long long limit = options.maxResolution;
+  if (options.scale > 0) {
+    out.scale = options.scale;
+    out.offset.setZero();
+    if (longest * options.scale > double(limit) ||
+        (lo.cwiseAbs().maxCoeff() + longest) * options.scale > double(limit))
+      throw InputError("", 0,
+                       "scale " + num(options.scale) + " gives " + num(longest * options.scale) +
+                           " cells along the longest side, more than the maximum " +
+                           std::to_string(limit),
+                       "give a smaller --scale");
+  } else if (options.resolution > 0) {
+    out.scale = double(options.resolution) / longest;
+    out.offset = lo;
+  } else if (allIntegral(clusters, longest) && longest <= double(limit)) {
+    out.scale = 1;
+    out.offset.setZero();
+    out.autoScale = true;
+  } else {
+    long long r = smallestResolution(clusters, lo, longest, limit);
+    if (r < 0)
+      throw InputError(pair.polycubePath, 0,
+                       "no resolution up to " + std::to_string(limit) + " keeps every plane apart",
+                       "raise --snap-tolerance to merge nearby planes");
+    long long pow2 = 64;
+    while (pow2 < r) pow2 *= 2;
+    out.scale = double(std::min<long long>(pow2, limit)) / longest;
+    out.offset = lo;
+    out.autoScale = true;
+  }
+  out.resolution = int(std::llround(longest * out.scale));
+
+  int axis = 0;
+  auto [i, j] = firstCollision(clusters, out.offset, out.scale, axis);
+  if (i >= 0) {
+    long long need = smallestResolution(clusters, lo, longest, limit);
+    const auto &a = clusters[axis][i], &b = clusters[axis][j];
+    std::string fix = need > 0 ? "use --resolution " + std::to_string(need) +
+                                     " or more, or a --snap-tolerance above " +
+                                     num((b.coordinate - a.coordinate) / longest) + " to merge them"
+                               : "raise --snap-tolerance to merge them";
+    throw InputError(pair.polycubePath, 0,
+                     std::string("planes ") + kAxis[axis] + "=" + num(a.coordinate) + " and " +
+                         kAxis[axis] + "=" + num(b.coordinate) + " both land on lattice " +
+                         kAxis[axis] + "=" +
+                         std::to_string(latticeOf(a.coordinate, out.offset[axis], out.scale)) +
+                         " (a slab of zero thickness) at resolution " +
+                         std::to_string(out.resolution),
+                     fix);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (const auto& c : clusters[a]) {
+      Plane p;
+      p.axis = a;
+      p.coordinate = c.coordinate;
+      p.lattice = int(latticeOf(c.coordinate, out.offset[a], out.scale));
+      p.charts = c.charts;
+      p.spread = c.spread;
+      out.planes[a].push_back(p);
+    }
+
+  // Move vertices: transform, then put each boundary vertex exactly on its charts' planes.
+  out.points.resize(P.size());
+  for (std::size_t v = 0; v < P.size(); ++v) out.points[v] = out.toLattice(P[v]);
+  std::vector<std::array<int, 3>> vertexPlane(P.size(), {-1, -1, -1});
+  out.trianglePlane.assign(out.triangles.size(), -1);
+  for (std::size_t t = 0; t < out.triangles.size(); ++t) {
+    if (triangleChart[t] < 0) continue;
+    const int c = triangleChart[t];
+    const int a = charts[c].axis, cl = chartCluster[c];
+    out.trianglePlane[t] = (a << 28) | cl;
+    for (int v : out.triangles[t]) {
+      int& slot = vertexPlane[v][a];
+      if (slot >= 0 && slot != cl)
+        throw InputError(pair.polycubePath, 0,
+                         "vertex " + std::to_string(v + 1) + " lies on two parallel planes " +
+                             kAxis[a] + "=" + num(clusters[a][slot].coordinate) + " and " +
+                             kAxis[a] + "=" + num(clusters[a][cl].coordinate),
+                         "the polycube has a face of zero thickness; repair it or raise "
+                         "--snap-tolerance");
+      slot = cl;
+    }
+  }
+  for (std::size_t v = 0; v < P.size(); ++v) {
+    Eigen::Vector3d before = out.points[v];
+    for (int a = 0; a < 3; ++a)
+      if (vertexPlane[v][a] >= 0) out.points[v][a] = out.planes[a][vertexPlane[v][a]].lattice;
+    double d = (out.points[v] - before).norm();
+    if (d > out.maxDisplacement) {
+      out.maxDisplacement = d;
+      out.worstVertex = int(v);
+    }
+  }
+  return out;
+}
+
+}  // namespace polyfab::vdbcore
