@@ -1,5 +1,6 @@
 #include <polyfab/vdbcore/mesh.h>
 
+#include <Eigen/Geometry>
 #include <limits>
 
 namespace polyfab::vdbcore {
