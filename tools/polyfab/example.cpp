@@ -1,16 +1,88 @@
-// polyfab example (in progress).
+// polyfab example: write one of the synthetic model/polycube pairs of vdbcore/examples.h.
+#include <polyfab/vdbcore/error.h>
+#include <polyfab/vdbcore/examples.h>
+#include <polyfab/vdbcore/io.h>
+
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <string>
 
 #include "commands.h"
 
 namespace polyfab::cli {
 
-Runner addExampleCommand(CLI::App& app) {
-  (void)app;
-  return [] {
-    std::cerr << "polyfab: error: 'example' is not implemented yet\n";
-    return 1;
+namespace {
+
+struct ExampleArgs {
+  std::string name;
+  std::string outDir;
+  int refine = vdbcore::ExampleOptions{}.refine;
+  bool volumeOnly = false;
+  bool surfaceOnly = false;
+  bool quiet = false;
+};
+
+int runExample(const ExampleArgs& args) {
+  vdbcore::ExampleOptions options;
+  options.refine = args.refine;
+  const vdbcore::ExamplePair pair = vdbcore::makeExample(args.name, options);
+
+  const std::filesystem::path dir(args.outDir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create folder " + dir.string() + ": " + ec.message());
+
+  const std::string stem = vdbcore::exampleFileStem(args.name);
+  auto announce = [&](const std::filesystem::path& path) {
+    if (!args.quiet) std::cout << path.string() << "\n";
   };
+  if (!args.volumeOnly) {
+    for (const auto& [role, mesh] : {std::make_pair("model", &pair.modelSurface),
+                                     std::make_pair("polycube", &pair.polycubeSurface)}) {
+      vdbcore::WriteOptions write;
+      write.comment =
+          "polyfab example " + args.name + " (" + role + "), refine " + std::to_string(args.refine);
+      const std::filesystem::path path = dir / (stem + "_" + role + ".obj");
+      vdbcore::writeMesh(path, mesh->points, mesh->faces, write);
+      announce(path);
+    }
+  }
+  if (!args.surfaceOnly) {
+    for (const auto& [role, mesh] : {std::make_pair("model", &pair.modelVolume),
+                                     std::make_pair("polycube", &pair.polycubeVolume)}) {
+      const std::filesystem::path path = dir / (stem + "_" + role + ".vtk");
+      vdbcore::writeVolumeMesh(path, *mesh);
+      announce(path);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner addExampleCommand(CLI::App& app) {
+  auto args = std::make_shared<ExampleArgs>();
+  std::string names;
+  for (const std::string& name : vdbcore::exampleNames())
+    names += (names.empty() ? "" : ", ") + name;
+  app.footer(
+      "Write a synthetic model/polycube pair: NAME_model.obj and NAME_polycube.obj (surfaces) "
+      "and NAME_model.vtk and NAME_polycube.vtk (tetrahedra); random:SEED is written as "
+      "random-SEED_*. The model is the polycube under a fixed smooth warp.");
+  app.add_option("name", args->name, "Example: " + names)->required();
+  app.add_option("-o,--output", args->outDir, "Folder to write into (created if needed)")
+      ->required();
+  app.add_option("--refine", args->refine,
+                 "Subdivisions per unit cell edge, so the model is smooth (1 to 32)")
+      ->capture_default_str();
+  CLI::Option* volume =
+      app.add_flag("--volume", args->volumeOnly, "Write only the tetrahedral pair (.vtk)");
+  CLI::Option* surface =
+      app.add_flag("--surface-only", args->surfaceOnly, "Write only the surface pair (.obj)");
+  volume->excludes(surface);
+  app.add_flag("-q,--quiet", args->quiet, "Do not list the files written");
+  return [args] { return runExample(*args); };
 }
 
 }  // namespace polyfab::cli
