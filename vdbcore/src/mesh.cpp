@@ -1,5 +1,7 @@
 #include <polyfab/vdbcore/mesh.h>
 
+#include <Eigen/Geometry>
+
 #include <limits>
 
 namespace polyfab::vdbcore {
