@@ -108,6 +108,7 @@ int runDecompose(const DecomposeArgs& args) {
   report["lattice"]["tiles"] = lattice.tileCount();
   report["lattice"]["grid_bytes"] = lattice.memoryBytes();
   std::vector<std::string> warnings = pair.report.warnings;
+  warnings.insert(warnings.end(), snapped.warnings.begin(), snapped.warnings.end());
 
   sweep::Decomposition d;
   if (args.until != "lattice") {

@@ -45,6 +45,7 @@ int runInfo(const InfoArgs& args) {
     }
   }
   std::vector<std::string> warnings = pair.report.warnings;
+  warnings.insert(warnings.end(), snapped.warnings.begin(), snapped.warnings.end());
   if (touching > 0) {
     const auto& t = touches[0]["lattice"];
     warnings.push_back("the polycube touches itself along " + std::to_string(touching) +

@@ -26,6 +26,7 @@ struct Chart {
   int sign = 1;
   double coordinate = 0;
   double area = 0;
+  double width = 0;  ///< area / in-plane bounding-box diagonal: tiny for slivers
   std::vector<int> triangles;
 };
 
@@ -34,8 +35,20 @@ int findRoot(std::vector<int>& parent, int x) {
   return x;
 }
 
+// A triangle whose normal is farther than this from every axis belongs to no chart: real polycubes
+// carry zero-area slivers and needles along their edges whose normals point anywhere.
+const double kAlignedCosine = std::cos(25.0 * M_PI / 180.0);
+
+struct Unaligned {
+  std::size_t count = 0;
+  double area = 0, totalArea = 0;
+  int worst = -1;
+  double worstArea = 0;
+};
+
 // Charts: connected triangles (through shared edges) with the same dominant normal axis and sign.
-std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleChart) {
+std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleChart,
+                               Unaligned& unaligned) {
   const auto& P = pair.polycubePoints;
   const auto& T = pair.boundary;
   const std::size_t n = T.size();
@@ -44,9 +57,19 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
   for (std::size_t t = 0; t < n; ++t) {
     Eigen::Vector3d nrm = (P[T[t][1]] - P[T[t][0]]).cross(P[T[t][2]] - P[T[t][0]]);
     area[t] = 0.5 * nrm.norm();
+    unaligned.totalArea += area[t];
     if (!(area[t] > 0)) continue;
     int axis;
     nrm.cwiseAbs().maxCoeff(&axis);
+    if (std::abs(nrm[axis]) < kAlignedCosine * 2 * area[t]) {
+      unaligned.count++;
+      unaligned.area += area[t];
+      if (area[t] > unaligned.worstArea) {
+        unaligned.worstArea = area[t];
+        unaligned.worst = int(t);
+      }
+      continue;
+    }
     dir[t] = axis * 2 + (nrm[axis] < 0 ? 1 : 0);
   }
   std::vector<int> parent(n);
@@ -73,7 +96,7 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
     int r = findRoot(parent, int(t));
     if (rootChart[r] < 0) {
       rootChart[r] = int(charts.size());
-      charts.push_back({dir[t] / 2, (dir[t] & 1) ? -1 : 1, 0, 0, {}});
+      charts.push_back({dir[t] / 2, (dir[t] & 1) ? -1 : 1, 0, 0, 0, {}});
     }
     triangleChart[t] = rootChart[r];
     charts[rootChart[r]].triangles.push_back(int(t));
@@ -87,6 +110,12 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
       samples.push_back({coord, area[t]});
       c.area += area[t];
     }
+    Eigen::AlignedBox3d box;
+    for (int t : c.triangles)
+      for (int v : T[t]) box.extend(P[v]);
+    Eigen::Vector3d extent = box.sizes();
+    extent[c.axis] = 0;
+    c.width = extent.norm() > 0 ? c.area / extent.norm() : 0;
     std::sort(samples.begin(), samples.end());
     double acc = 0;
     c.coordinate = samples.back().first;
@@ -104,7 +133,9 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
 struct Cluster {
   double coordinate = 0;
   double spread = 0;
+  double area = 0;
   int charts = 0;
+  int signs = 0;  ///< bit 0: a chart faces +axis, bit 1: a chart faces -axis
 };
 
 // Single-linkage clustering of chart planes along one axis; chartCluster gets each chart's cluster.
@@ -112,7 +143,7 @@ std::vector<Cluster> clusterAxis(const std::vector<Chart>& charts, int axis, dou
                                  std::vector<int>& chartCluster) {
   std::vector<int> ids;
   for (std::size_t c = 0; c < charts.size(); ++c)
-    if (charts[c].axis == axis) ids.push_back(int(c));
+    if (charts[c].axis == axis && !charts[c].triangles.empty()) ids.push_back(int(c));
   std::sort(ids.begin(), ids.end(), [&](int a, int b) {
     return std::tie(charts[a].coordinate, a) < std::tie(charts[b].coordinate, b);
   });
@@ -131,7 +162,9 @@ std::vector<Cluster> clusterAxis(const std::vector<Chart>& charts, int axis, dou
     Cluster cl;
     cl.coordinate = sumA > 0 ? sumC / sumA : charts[ids[begin]].coordinate;
     cl.charts = int(end - begin);
+    cl.area = sumA;
     for (std::size_t i = begin; i < end; ++i) {
+      cl.signs |= charts[ids[i]].sign > 0 ? 1 : 2;
       cl.spread = std::max(cl.spread, std::abs(charts[ids[i]].coordinate - cl.coordinate));
       chartCluster[ids[i]] = int(clusters.size());
     }
@@ -145,30 +178,48 @@ long long latticeOf(double coordinate, double offset, double scale) {
   return std::llround((coordinate - offset) * scale);
 }
 
-// First pair of consecutive clusters (on any axis) landing on one integer, or {-1,-1}.
-std::pair<int, int> firstCollision(const std::array<std::vector<Cluster>, 3>& clusters,
-                                   const Eigen::Vector3d& offset, double scale, int& axisOut) {
-  for (int a = 0; a < 3; ++a)
-    for (std::size_t i = 1; i < clusters[a].size(); ++i)
-      if (latticeOf(clusters[a][i].coordinate, offset[a], scale) ==
-          latticeOf(clusters[a][i - 1].coordinate, offset[a], scale)) {
-        axisOut = a;
-        return {int(i - 1), int(i)};
+// Consecutive clusters that land on one integer merge into one plane. Going up the axis, a face
+// facing -axis enters the solid and a face facing +axis leaves it: a -facing plane followed by a
+// +facing one within the group is a solid slab that would collapse to zero thickness, which is a
+// conflict. Same-facing planes only flatten the step between them, and a +facing plane followed
+// by a -facing one closes a thin gap (the parts fuse); both merge, with a warning.
+// Returns the first conflicting group {first, last} on any axis, or {-1, -1}.
+std::pair<int, int> firstConflict(const std::array<std::vector<Cluster>, 3>& clusters,
+                                  const Eigen::Vector3d& offset, double scale, int& axisOut) {
+  for (int a = 0; a < 3; ++a) {
+    const auto& c = clusters[a];
+    std::size_t begin = 0;
+    while (begin < c.size()) {
+      const long long l = latticeOf(c[begin].coordinate, offset[a], scale);
+      std::size_t end = begin + 1;
+      bool entered = (c[begin].signs & 2) != 0, slab = false;
+      while (end < c.size() && latticeOf(c[end].coordinate, offset[a], scale) == l) {
+        slab |= entered && (c[end].signs & 1);
+        entered |= (c[end].signs & 2) != 0;
+        ++end;
       }
+      if (slab) {
+        axisOut = a;
+        return {int(begin), int(end - 1)};
+      }
+      begin = end;
+    }
+  }
   return {-1, -1};
 }
 
-// Smallest resolution (cells along the longest side) at which no two planes collide.
+// Smallest resolution (cells along the longest side) at which no planes conflict.
 long long smallestResolution(const std::array<std::vector<Cluster>, 3>& clusters,
                              const Eigen::Vector3d& lo, double longest, long long limit) {
   double gap = longest;
   for (const auto& axis : clusters)
     for (std::size_t i = 1; i < axis.size(); ++i)
-      gap = std::min(gap, axis[i].coordinate - axis[i - 1].coordinate);
-  long long r = std::max<long long>(1, (long long)std::ceil(longest / gap));
+      if ((axis[i - 1].signs & 2) && (axis[i].signs & 1))
+        gap = std::min(gap, axis[i].coordinate - axis[i - 1].coordinate);
+  long long r = std::max<long long>(1, (long long)std::floor(longest / gap));
   for (long long tries = 0; r <= limit && tries < 100000; ++r, ++tries) {
     int axis;
-    if (firstCollision(clusters, lo, double(r) / longest, axis).first < 0) return r;
+    if (firstConflict(clusters, lo, double(r) / longest, axis).first < 0) return r;
   }
   return -1;
 }
@@ -208,11 +259,30 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   SnappedPolycube out;
   out.triangles = pair.boundary;
   std::vector<int> triangleChart;
-  std::vector<Chart> charts = buildCharts(pair, triangleChart);
+  Unaligned unaligned;
+  std::vector<Chart> charts = buildCharts(pair, triangleChart, unaligned);
   out.charts = int(charts.size());
+  out.unalignedTriangles = unaligned.count;
+  out.unalignedArea = unaligned.area;
+  if (unaligned.area > options.unalignedAreaFraction * unaligned.totalArea)
+    throw InputError(pair.polycubePath, 0,
+                     "the polycube is not axis-aligned: " + std::to_string(unaligned.count) +
+                         " boundary triangles (" + num(unaligned.area / unaligned.totalArea * 100) +
+                         "% of the surface) are more than 25 degrees off every axis, the largest "
+                         "is triangle " + std::to_string(unaligned.worst + 1),
+                     "give a polycube whose faces are axis-aligned");
 
   // Axis alignment: every face vertex must lie near its chart's plane.
+  // Sliver charts (narrower than the snap tolerance, or smaller than a square of 4 tolerances:
+  // the folds and needles along polycube edges in real data) define no plane; their vertices are placed by the real charts they touch.
   const auto& P = pair.polycubePoints;
+  const double noise = options.snapTolerance * longest;
+  for (auto& c : charts)
+    if (c.width < noise || c.area < 16 * noise * noise) {
+      for (int t : c.triangles) triangleChart[t] = -1;
+      out.sliverTriangles += c.triangles.size();
+      c.triangles.clear();
+    }
   for (std::size_t t = 0; t < out.triangles.size(); ++t) {
     if (triangleChart[t] < 0) continue;
     const Chart& c = charts[triangleChart[t]];
@@ -238,8 +308,9 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   std::array<std::vector<Cluster>, 3> clusters;
   for (int a = 0; a < 3; ++a) {
     clusters[a] = clusterAxis(charts, a, options.snapTolerance * longest, chartCluster);
-    out.planesBefore[a] = std::size_t(std::count_if(
-        charts.begin(), charts.end(), [a](const Chart& c) { return c.axis == a; }));
+    out.planesBefore[a] = std::size_t(std::count_if(charts.begin(), charts.end(), [a](const Chart& c) {
+      return c.axis == a && !c.triangles.empty();
+    }));
     if (clusters[a].size() < 2)
       throw InputError(pair.polycubePath, 0,
                        std::string("the polycube has fewer than two planes along ") + kAxis[a],
@@ -280,7 +351,7 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   out.resolution = int(std::llround(longest * out.scale));
 
   int axis = 0;
-  auto [i, j] = firstCollision(clusters, out.offset, out.scale, axis);
+  auto [i, j] = firstConflict(clusters, out.offset, out.scale, axis);
   if (i >= 0) {
     long long need = smallestResolution(clusters, lo, longest, limit);
     const auto &a = clusters[axis][i], &b = clusters[axis][j];
@@ -297,16 +368,43 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
                          std::to_string(out.resolution),
                      fix);
   }
+  // Planes: clusters on distinct integers; same-facing clusters on one integer merge.
+  std::array<std::vector<int>, 3> clusterPlane;
+  std::size_t flattened = 0;
+  double largestStep = 0;
   for (int a = 0; a < 3; ++a)
-    for (const auto& c : clusters[a]) {
-      Plane p;
-      p.axis = a;
-      p.coordinate = c.coordinate;
-      p.lattice = int(latticeOf(c.coordinate, out.offset[a], out.scale));
-      p.charts = c.charts;
-      p.spread = c.spread;
-      out.planes[a].push_back(p);
+    for (std::size_t c = 0; c < clusters[a].size(); ++c) {
+      const Cluster& cl = clusters[a][c];
+      const int l = int(latticeOf(cl.coordinate, out.offset[a], out.scale));
+      if (!out.planes[a].empty() && out.planes[a].back().lattice == l) {
+        Plane& p = out.planes[a].back();
+        largestStep = std::max(largestStep, cl.coordinate - clusters[a][c - 1].coordinate);
+        ++flattened;
+        p.charts += cl.charts;
+        p.spread = std::max(p.spread, cl.coordinate - p.coordinate);
+      } else {
+        Plane p;
+        p.axis = a;
+        p.coordinate = cl.coordinate;
+        p.lattice = l;
+        p.charts = cl.charts;
+        p.spread = cl.spread;
+        out.planes[a].push_back(p);
+      }
+      clusterPlane[a].push_back(int(out.planes[a].size()) - 1);
     }
+  if (flattened > 0)
+    out.warnings.push_back(std::to_string(flattened) +
+                           " pairs of nearby parallel planes were merged (steps flattened, thin gaps "
+                           "closed) at resolution " +
+                           std::to_string(out.resolution) + " (the largest " + num(largestStep) +
+                           " polycube units); a higher --resolution keeps them");
+  for (int a = 0; a < 3; ++a)
+    if (out.planes[a].size() < 2)
+      throw InputError(pair.polycubePath, 0,
+                       std::string("the polycube is flat along ") + kAxis[a] + " at resolution " +
+                           std::to_string(out.resolution),
+                       "give a higher --resolution");
 
   // Move vertices: transform, then put each boundary vertex exactly on its charts' planes.
   out.points.resize(P.size());
@@ -316,15 +414,15 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   for (std::size_t t = 0; t < out.triangles.size(); ++t) {
     if (triangleChart[t] < 0) continue;
     const int c = triangleChart[t];
-    const int a = charts[c].axis, cl = chartCluster[c];
+    const int a = charts[c].axis, cl = clusterPlane[a][chartCluster[c]];
     out.trianglePlane[t] = (a << 28) | cl;
     for (int v : out.triangles[t]) {
       int& slot = vertexPlane[v][a];
       if (slot >= 0 && slot != cl)
         throw InputError(pair.polycubePath, 0,
                          "vertex " + std::to_string(v + 1) + " lies on two parallel planes " +
-                             kAxis[a] + "=" + num(clusters[a][slot].coordinate) + " and " +
-                             kAxis[a] + "=" + num(clusters[a][cl].coordinate),
+                             kAxis[a] + "=" + num(out.planes[a][slot].coordinate) + " and " +
+                             kAxis[a] + "=" + num(out.planes[a][cl].coordinate),
                          "the polycube has a face of zero thickness; repair it or raise "
                          "--snap-tolerance");
       slot = cl;

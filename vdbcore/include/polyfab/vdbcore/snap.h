@@ -25,6 +25,10 @@ struct SnapOptions {
   /// A face whose vertices lie farther than this (relative to the longest side) from its chart's
   /// plane makes the polycube "not axis-aligned". Default 0.03.
   double alignTolerance = 0.03;
+  /// Boundary triangles more than 25 degrees off every axis (slivers along polycube edges) are
+  /// ignored while their total area stays below this fraction of the surface; above it the
+  /// polycube is refused as not axis-aligned. Default 0.01.
+  double unalignedAreaFraction = 0.01;
   /// Largest resolution accepted (absurd values are refused before any allocation).
   int maxResolution = 1 << 20;
 };
@@ -59,6 +63,10 @@ struct SnappedPolycube {
   double maxDisplacement = 0;  ///< largest vertex move by snapping (lattice units)
   int worstVertex = -1;
   std::array<std::size_t, 3> planesBefore{};  ///< charts per axis before clustering
+  std::size_t sliverTriangles = 0;     ///< triangles of charts narrower than the snap tolerance
+  std::vector<std::string> warnings;   ///< e.g. steps flattened by merging same-facing planes
+  std::size_t unalignedTriangles = 0;  ///< sliver triangles in no chart (see SnapOptions)
+  double unalignedArea = 0;            ///< their total area (polycube units)
 
   Eigen::Vector3d toLattice(const Eigen::Vector3d& p) const { return (p - offset) * scale; }
   Eigen::Vector3d toPolycube(const Eigen::Vector3d& l) const { return l / scale + offset; }
