@@ -41,7 +41,8 @@ void writeMesh(const std::filesystem::path& path, const std::vector<Eigen::Vecto
                const std::vector<std::vector<int>>& faces, const WriteOptions& options = {});
 
 /// @brief Write a volume mesh (tets or hexes, plus its points) as legacy ASCII VTK (.vtk) or
-///        MEDIT (.mesh), atomically.
+///        MEDIT (.mesh), atomically. VTK gets the volume cells only; MEDIT also the boundary
+///        faces (triangles and quadrilaterals; other face sizes are refused).
 /// @throw InputError for another extension or a surface mesh; IoError when it cannot be written.
 void writeVolumeMesh(const std::filesystem::path& path, const Mesh& mesh);
 
