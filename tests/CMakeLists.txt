@@ -33,3 +33,9 @@ if(TARGET test_tools)
 endif()
 
 add_subdirectory(consumer)
+
+# White-box tests of the mapping module's quadding (private header).
+if(TARGET test_mapping)
+  target_include_directories(test_mapping PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
+  target_link_libraries(test_mapping PRIVATE TBB::tbb)
+endif()

@@ -1,0 +1,97 @@
+#include <polyfab/mapping/checks.h>
+#include <polyfab/vdbcore/error.h>
+
+#include <algorithm>
+#include <numeric>
+#include <utility>
+
+#include "union_find.h"
+
+namespace polyfab::mapping {
+
+std::string PieceCheck::describe() const {
+  if (isBall()) return "ok";
+  std::string s;
+  auto add = [&](const std::string& part) { s += (s.empty() ? "" : "; ") + part; };
+  if (!closed) add("open: " + std::to_string(boundaryEdges) + " boundary edges");
+  if (nonManifoldEdges) add(std::to_string(nonManifoldEdges) + " non-manifold edges");
+  if (nonManifoldVertices) add(std::to_string(nonManifoldVertices) + " non-manifold vertices");
+  if (misorientedEdges) add(std::to_string(misorientedEdges) + " misoriented edges");
+  if (!outward) add("not outward (volume " + std::to_string(volume) + ")");
+  if (euler != 2) add("euler " + std::to_string(euler));
+  return s;
+}
+
+PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
+  if (pieceId < 0 || std::size_t(pieceId) >= pieces.pieces.size())
+    throw InputError("", 0, "piece " + std::to_string(pieceId) + " does not exist");
+  const PieceMesh& piece = pieces.pieces[pieceId];
+  PieceCheck check;
+  check.faces = piece.quads.size();
+  check.volume = piece.volume;
+
+  // Directed edges (from, to, corner id = 4 * face + k where `from` is corner k).
+  struct Half {
+    int lo, hi, from, corner;
+    bool operator<(const Half& o) const {
+      return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : corner < o.corner;
+    }
+  };
+  std::vector<Half> halves;
+  halves.reserve(4 * piece.quads.size());
+  std::vector<int> used;
+  used.reserve(4 * piece.quads.size());
+  for (std::size_t f = 0; f < piece.quads.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      const int a = piece.quads[f][k], b = piece.quads[f][(k + 1) % 4];
+      halves.push_back({std::min(a, b), std::max(a, b), a, int(4 * f + k)});
+      used.push_back(a);
+    }
+  std::sort(halves.begin(), halves.end());
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  check.vertices = used.size();
+
+  // Corners of one vertex are joined across each manifold edge; a vertex is manifold when its
+  // corners form one group.
+  detail::UnionFind corners(4 * piece.quads.size());
+  auto cornerOf = [&](int corner, int vertex) {
+    // Corner of the face of `corner` that sits at `vertex` (either end of that edge).
+    const int f = corner / 4, k = corner % 4;
+    return piece.quads[f][k] == vertex ? corner : 4 * f + (k + 1) % 4;
+  };
+  for (std::size_t i = 0; i < halves.size();) {
+    std::size_t j = i;
+    while (j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi) ++j;
+    ++check.edges;
+    const std::size_t count = j - i;
+    if (count == 1) ++check.boundaryEdges;
+    if (count > 2) ++check.nonManifoldEdges;
+    if (count == 2) {
+      if (halves[i].from == halves[i + 1].from) ++check.misorientedEdges;
+      for (int vertex : {halves[i].lo, halves[i].hi})
+        corners.unite(cornerOf(halves[i].corner, vertex), cornerOf(halves[i + 1].corner, vertex));
+    }
+    i = j;
+  }
+  std::vector<std::pair<int, int>> vertexRoots;  // (vertex, corner root)
+  vertexRoots.reserve(4 * piece.quads.size());
+  for (std::size_t f = 0; f < piece.quads.size(); ++f)
+    for (int k = 0; k < 4; ++k)
+      vertexRoots.emplace_back(piece.quads[f][k], corners.find(int(4 * f + k)));
+  std::sort(vertexRoots.begin(), vertexRoots.end());
+  vertexRoots.erase(std::unique(vertexRoots.begin(), vertexRoots.end()), vertexRoots.end());
+  for (std::size_t i = 1; i < vertexRoots.size(); ++i)
+    if (vertexRoots[i].first == vertexRoots[i - 1].first &&
+        (i < 2 || vertexRoots[i - 2].first != vertexRoots[i].first))
+      ++check.nonManifoldVertices;
+
+  check.closed = check.boundaryEdges == 0 && check.nonManifoldEdges == 0;
+  check.manifold = check.closed && check.nonManifoldVertices == 0;
+  check.oriented = check.misorientedEdges == 0 && check.nonManifoldEdges == 0;
+  check.outward = piece.volume > 0;
+  check.euler = int(check.vertices) - int(check.edges) + int(check.faces);
+  return check;
+}
+
+}  // namespace polyfab::mapping

@@ -1,0 +1,31 @@
+#pragma once
+// Path-halving union-find over int ids (private to the mapping module).
+
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+namespace polyfab::mapping::detail {
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : mParent(n) { std::iota(mParent.begin(), mParent.end(), 0); }
+  int find(int x) {
+    while (mParent[x] != x) {
+      mParent[x] = mParent[mParent[x]];
+      x = mParent[x];
+    }
+    return x;
+  }
+  /// Join the sets of a and b; the root is the smaller id (deterministic).
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) mParent[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<int> mParent;
+};
+
+}  // namespace polyfab::mapping::detail
