@@ -1,4 +1,7 @@
 // polyfab decompose: the whole pipeline, from a pair to cuboids (and, with mapping, pieces).
+#include <polyfab/mapping/checks.h>
+#include <polyfab/mapping/output.h>
+#include <polyfab/mapping/pieces.h>
 #include <polyfab/sweep/decomposition.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
@@ -30,9 +33,13 @@ struct DecomposeArgs {
   bool stats = false;
   bool quiet = false;
   bool noTimings = false;
+  int quadSize = 1;
+  std::string interfaces = "smooth";
+  std::string format = "obj";
+  double explode = 0.3;
 };
 
-nlohmann::json ivec(const Eigen::Vector3i& v) { return {v[0], v[1], v[2]}; }
+nlohmann::ordered_json ivec(const Eigen::Vector3i& v) { return {v[0], v[1], v[2]}; }
 
 // The cut polycube as one OBJ group per cuboid, in polycube coordinates.
 void writeCuboids(const std::filesystem::path& path, const vdbcore::SnappedPolycube& snapped,
@@ -63,9 +70,14 @@ void writeCuboids(const std::filesystem::path& path, const vdbcore::SnappedPolyc
 int runDecompose(const DecomposeArgs& args) {
   if (args.until != "lattice" && args.until != "cuboids" && args.until != "pieces")
     throw InputError("", 0, "unknown --until '" + args.until + "'", "use lattice, cuboids or pieces");
-  if (args.until == "pieces")
-    throw InputError("", 0, "writing pieces is not available yet (the mapping stage is missing)",
-                     "use --until cuboids");
+  if (args.until == "pieces" && args.outDir.empty())
+    throw InputError("", 0, "writing pieces needs an output folder", "give -o OUTDIR, or --until cuboids");
+  if (args.quadSize < 1) throw InputError("", 0, "--quad-size must be at least 1 lattice cell");
+  if (!(args.explode >= 0) || args.explode > 100)
+    throw InputError("", 0, "--explode must be between 0 and 100");
+  if (args.interfaces != "smooth" && args.interfaces != "planar")
+    throw InputError("", 0, "unknown --interfaces '" + args.interfaces + "'", "use smooth or planar");
+  const mapping::OutputFormat format = mapping::outputFormatFromString(args.format);
   if (args.threads < 0) throw InputError("", 0, "--threads must be positive");
   std::optional<tbb::global_control> threadLimit;
   if (args.threads > 0)
@@ -75,7 +87,7 @@ int runDecompose(const DecomposeArgs& args) {
   std::unique_ptr<vdbcore::OutputFolder> out;
   if (!args.outDir.empty()) out = std::make_unique<vdbcore::OutputFolder>(args.outDir);
 
-  nlohmann::json timings = nlohmann::json::object();
+  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   auto progress = progressBar(args.quiet);
   auto t = std::chrono::steady_clock::now();
   const auto pair = vdbcore::loadPair(args.pair.model, args.pair.polycube);
@@ -89,7 +101,7 @@ int runDecompose(const DecomposeArgs& args) {
   const auto lattice = vdbcore::rasterize(snapped, raster);
   timings["rasterize"] = msSince(t);
 
-  nlohmann::json report;
+  nlohmann::ordered_json report;
   report["parameters"] = {{"model", args.pair.model},
                           {"polycube", args.pair.polycube},
                           {"until", args.until},
@@ -128,7 +140,7 @@ int runDecompose(const DecomposeArgs& args) {
                         {"cut_regions", d.cutRegions},
                         {"cut_planes",
                          {d.cutPlanes[0].size(), d.cutPlanes[1].size(), d.cutPlanes[2].size()}}};
-    nlohmann::json pieces = nlohmann::json::array();
+    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
     for (const auto& c : d.cuboids)
       pieces.push_back({{"id", c.id},
                         {"cuboids", {c.id}},
@@ -136,7 +148,7 @@ int runDecompose(const DecomposeArgs& args) {
                         {"cells", c.volume()},
                         {"internal", c.internal}});
     report["pieces"] = pieces;
-    nlohmann::json adjacency = nlohmann::json::array();
+    nlohmann::ordered_json adjacency = nlohmann::ordered_json::array();
     for (const auto& a : d.adjacency)
       adjacency.push_back({{"a", a.a},
                            {"b", a.b},
@@ -149,6 +161,62 @@ int runDecompose(const DecomposeArgs& args) {
       sweep::writeLabelGrid(lattice, d, args.labels);
       timings["labels"] = msSince(t);
     }
+  }
+  if (args.until == "pieces") {
+    t = std::chrono::steady_clock::now();
+    mapping::MappingOptions mapOptions;
+    mapOptions.quadSize = args.quadSize;
+    mapOptions.interfaces =
+        args.interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
+    mapOptions.progress = progress;
+    const mapping::Pieces pieces = mapping::mapPieces(pair, snapped, lattice, d, {}, mapOptions);
+    timings["mapping"] = msSince(t);
+    t = std::chrono::steady_clock::now();
+    mapping::OutputOptions outOptions;
+    outOptions.format = format;
+    outOptions.explode = args.explode;
+    outOptions.progress = progress;
+    mapping::writePieces(out->staging(), pieces, outOptions);
+    timings["write_pieces"] = msSince(t);
+    double volume = 0;
+    std::size_t balls = 0, skin = 0, interface = 0;
+    auto& list = report["pieces"];
+    for (std::size_t i = 0; i < pieces.pieces.size(); ++i) {
+      const auto& piece = pieces.pieces[i];
+      const auto check = mapping::checkPiece(pieces, int(i));
+      volume += piece.volume;
+      balls += check.isBall();
+      skin += piece.skinFaces;
+      interface += piece.interfaceFaces;
+      auto& entry = list[i];
+      entry["file"] = mapping::pieceFileName(piece.id, format);
+      entry["model_bbox"] = {{"min", {piece.bboxMin[0], piece.bboxMin[1], piece.bboxMin[2]}},
+                             {"max", {piece.bboxMax[0], piece.bboxMax[1], piece.bboxMax[2]}}};
+      entry["volume"] = piece.volume;
+      entry["faces"] = {{"skin", piece.skinFaces}, {"interface", piece.interfaceFaces}};
+      entry["check"] = {{"closed", check.closed}, {"manifold", check.manifold},
+                        {"oriented", check.oriented}, {"outward", check.outward},
+                        {"euler", check.euler}, {"ball", check.isBall()},
+                        {"summary", check.describe()}};
+      if (!check.isBall())
+        warnings.push_back(mapping::pieceName(piece.id) + " is not a closed ball: " +
+                           check.describe());
+    }
+    const double modelVolume = std::abs(pair.report.modelVolume);
+    report["totals"] = {{"pieces_volume", volume},
+                        {"model_volume", modelVolume},
+                        {"volume_error", modelVolume > 0 ? (volume - modelVolume) / modelVolume : 0.0},
+                        {"balls", balls},
+                        {"vertices", pieces.points.size()},
+                        {"skin_vertices", pieces.skinVertices},
+                        {"interface_vertices", pieces.interfaceVertices},
+                        {"mapping_fallbacks", pieces.fallbacks},
+                        {"skin_faces", skin},
+                        {"interface_faces", interface}};
+    report["parameters"]["quad_size"] = args.quadSize;
+    report["parameters"]["interfaces"] = args.interfaces;
+    report["parameters"]["format"] = args.format;
+    report["parameters"]["explode"] = args.explode;
   }
   report["warnings"] = warnings;
 
@@ -199,6 +267,16 @@ Runner addDecomposeCommand(CLI::App& app) {
                                         "planes and stage times");
   app.add_flag("--no-timings", args->noTimings, "Leave timings out of the report (byte-identical "
                                                  "reports across runs)");
+  app.add_option("-Q,--quad-size", args->quadSize,
+                 "Boundary quads of at most Q lattice cells per side")
+      ->capture_default_str();
+  app.add_option("--interfaces", args->interfaces,
+                 "smooth: volume map or harmonic extension; planar: flattened cut faces")
+      ->capture_default_str();
+  app.add_option("-f,--format", args->format, "Per-piece files: obj, stl or ply")->capture_default_str();
+  app.add_option("--explode", args->explode, "Exploded view offset, relative to the distance from "
+                                             "the model centre")
+      ->capture_default_str();
   app.add_flag("-q,--quiet", args->quiet, "No progress bar, no warnings");
   return [args] { return runDecompose(*args); };
 }

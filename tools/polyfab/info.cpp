@@ -18,7 +18,7 @@ struct InfoArgs {
   bool quiet = false;
 };
 
-std::string box(const nlohmann::json& b) {
+std::string box(const nlohmann::ordered_json& b) {
   char s[256];
   std::snprintf(s, sizeof s, "[%g %g %g] .. [%g %g %g]", b["min"][0].get<double>(),
                 b["min"][1].get<double>(), b["min"][2].get<double>(), b["max"][0].get<double>(),
@@ -32,7 +32,7 @@ int runInfo(const InfoArgs& args) {
   const auto lattice = vdbcore::rasterize(snapped);
   const auto edges = sweep::findConcaveEdges(lattice);
   std::size_t concave = 0, touching = 0;
-  nlohmann::json touches = nlohmann::json::array();
+  nlohmann::ordered_json touches = nlohmann::ordered_json::array();
   for (const auto& e : edges) {
     if (e.nonManifold()) {
       touching += std::size_t(e.length);
@@ -52,7 +52,7 @@ int runInfo(const InfoArgs& args) {
                        " lattice edges, first at lattice (" + t[0].dump() + ", " + t[1].dump() +
                        ", " + t[2].dump() + ") along " + touches[0]["axis"].get<std::string>());
   }
-  nlohmann::json report = pairJson(pair);
+  nlohmann::ordered_json report = pairJson(pair);
   report["lattice"] = snapJson(pair, snapped);
   report["lattice"]["cells"] = {lattice.max()[0] - lattice.min()[0],
                                 lattice.max()[1] - lattice.min()[1],

@@ -16,9 +16,9 @@ void addPairArgs(CLI::App& app, PairArgs& args) {
                  "Its polycube map: same vertices and elements, axis-aligned faces")
       ->required();
   auto* res = app.add_option("-r,--resolution", args.snap.resolution,
-                             "Lattice cells along the polycube's longest side (default: scale 1 "
-                             "for integer polycubes, else the smallest power of two >= 64 that "
-                             "keeps every plane apart)");
+                             "Lattice cells along the polycube's longest side (default: the "
+                             "smallest whole scale giving >= 64 cells for integer polycubes, else "
+                             "the smallest power of two >= 64 that keeps every slab)");
   auto* scale = app.add_option("-s,--scale", args.snap.scale,
                                "Lattice = polycube coordinates x S (for integer polycubes)");
   res->excludes(scale);
@@ -31,14 +31,14 @@ void addPairArgs(CLI::App& app, PairArgs& args) {
 }
 
 namespace {
-nlohmann::json vec(const Eigen::Vector3d& v) {
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
   return {v[0], v[1], v[2]};
 }
 }  // namespace
 
 double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
-nlohmann::json pairJson(const vdbcore::MeshPair& pair) {
+nlohmann::ordered_json pairJson(const vdbcore::MeshPair& pair) {
   const auto& r = pair.report;
   auto [mlo, mhi] = vdbcore::boundingBox(pair.modelPoints);
   auto [plo, phi] = vdbcore::boundingBox(pair.polycubePoints);
@@ -58,13 +58,13 @@ nlohmann::json pairJson(const vdbcore::MeshPair& pair) {
           {"polycube_bbox", {{"min", vec(plo)}, {"max", vec(phi)}}}};
 }
 
-nlohmann::json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& s) {
+nlohmann::ordered_json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& s) {
   auto [lo, hi] = vdbcore::boundingBox(pair.polycubePoints);
   const double longest = (hi - lo).maxCoeff();
-  nlohmann::json planes = nlohmann::json::object();
+  nlohmann::ordered_json planes = nlohmann::ordered_json::object();
   const char* names[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
-    nlohmann::json list = nlohmann::json::array();
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const auto& p : s.planes[a])
       list.push_back({{"coordinate", p.coordinate}, {"lattice", p.lattice}, {"charts", p.charts}});
     planes[names[a]] = list;
@@ -85,7 +85,7 @@ nlohmann::json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPol
           {"worst_vertex", s.worstVertex + 1}};
 }
 
-void writeJson(const std::string& path, const nlohmann::json& json) {
+void writeJson(const std::string& path, const nlohmann::ordered_json& json) {
   vdbcore::writeFileAtomically(path, [&](std::ostream& out) { out << json.dump(2) << "\n"; });
 }
 

@@ -23,11 +23,11 @@ struct PairArgs {
 void addPairArgs(CLI::App& app, PairArgs& args);
 
 /// JSON of the pair report and the snapping (bounding boxes, planes, deviation, displacement).
-nlohmann::json pairJson(const vdbcore::MeshPair& pair);
-nlohmann::json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& snapped);
+nlohmann::ordered_json pairJson(const vdbcore::MeshPair& pair);
+nlohmann::ordered_json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& snapped);
 
 /// Write JSON to a file atomically (2-space indent, trailing newline).
-void writeJson(const std::string& path, const nlohmann::json& json);
+void writeJson(const std::string& path, const nlohmann::ordered_json& json);
 
 /// A progress bar on stderr when it is a terminal and not quiet; otherwise nothing.
 vdbcore::Progress progressBar(bool quiet);

@@ -20,9 +20,13 @@ OutputFolder::OutputFolder(fs::path target) : mTarget(std::move(target)) {
   absolute = absolute.lexically_normal();
   if (absolute.filename().empty()) absolute = absolute.parent_path();
   const fs::path parent = absolute.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw IoError("cannot write " + mTarget.string() + ": its parent folder " + parent.string() +
-                  " does not exist (create it first)");
+  if (!fs::is_directory(parent, ec)) {
+    fs::create_directories(parent, ec);
+    if (ec || !fs::is_directory(parent))
+      throw IoError("cannot create the parent folder " + parent.string() + " of " +
+                    mTarget.string() + ": " + (ec ? ec.message() : "not a folder") +
+                    " (choose a writable output folder)");
+  }
   static std::atomic<int> counter{0};
   mTarget = absolute;
   mStage = parent / ("." + absolute.filename().string() + ".polyfab-" + std::to_string(::getpid()) +

@@ -333,7 +333,8 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
     out.scale = double(options.resolution) / longest;
     out.offset = lo;
   } else if (allIntegral(clusters, longest) && longest <= double(limit)) {
-    out.scale = 1;
+    // An integer polycube keeps its integers: the smallest whole scale giving >= 64 cells.
+    out.scale = std::max(1.0, std::ceil(64.0 / longest));
     out.offset.setZero();
     out.autoScale = true;
   } else {

@@ -11,8 +11,9 @@ namespace polyfab::vdbcore {
 
 class OutputFolder {
  public:
+  /// Missing parent folders are created.
   /// @throw IoError when the target exists and is not a folder, or the staging folder cannot be
-  ///        created beside it (a missing or unwritable parent).
+  ///        created beside it (an unwritable parent, or a parent path through a regular file).
   explicit OutputFolder(std::filesystem::path target);
   /// Removes the staging folder unless commit() succeeded.
   ~OutputFolder();

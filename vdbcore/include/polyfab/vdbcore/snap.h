@@ -16,8 +16,9 @@ struct SnapOptions {
   /// Cells along the longest side of the polycube's bounding box. 0 = not set.
   int resolution = 0;
   /// Lattice coordinate = polycube coordinate * scale (no offset). 0 = not set. Exclusive with
-  /// resolution. When neither is set: scale 1 if every plane already lies on an integer, else
-  /// the smallest power-of-two resolution >= 64 that keeps every plane apart.
+  /// resolution. When neither is set: for a polycube whose planes all lie on integers, the
+  /// smallest whole scale giving at least 64 cells along the longest side; else the smallest
+  /// power-of-two resolution >= 64 at which no solid slab collapses.
   double scale = 0;
   /// Chart planes closer than this (relative to the longest bounding-box side) are one plane.
   /// Independent of the resolution. Default 1e-3.
