@@ -309,23 +309,29 @@ TEST(RenderFolder, MissingEmptyOrIncompleteFoldersAreInputErrors) {
 }
 
 TEST(RenderFolder, MalformedFilesAreInputErrors) {
-  TempDir tmp;
-  writeTwoCubeFolder(tmp.path());
-  writeText(tmp / "pieces.obj", "v 0 0 0\nv 1 0 0\ng piece_000\nf 1 2 3\n");
-  expectInputError(tmp.path(), RenderView::Assembled, "pieces.obj:4: face index 3 is out of range");
-  writeText(tmp / "pieces.obj", "v 0 0 zero\n");
-  expectInputError(tmp.path(), RenderView::Assembled, "pieces.obj:1: vertex coordinate");
-  writeText(tmp / "pieces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\ng lid\nf 1 2 3\n");
-  expectInputError(tmp.path(), RenderView::Assembled, "group 'lid'");
-  writeText(tmp / "pieces.obj", "# nothing\n");
-  expectInputError(tmp.path(), RenderView::Assembled, "has no faces");
-  writeText(tmp / "report.json", "{\"model\": ");
-  expectInputError(tmp.path(), RenderView::Strip, "is not valid JSON");
-  writeText(tmp / "report.json", "{\"model\": \"gone.obj\"}");
-  expectInputError(tmp.path(), RenderView::Strip, "names the model 'gone.obj'");
-  writeText(tmp / "report.json", "{\"model\": \"model.obj\"}");
-  writeText(tmp / "model.obj", "v 0 0 0\nf 1 1\n");
-  expectInputError(tmp.path(), RenderView::Strip, "model.obj");
+  struct Case {
+    const char* file;
+    const char* text;
+    RenderView view;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"pieces.obj", "v 0 0 0\nv 1 0 0\ng piece_000\nf 1 2 3\n", RenderView::Assembled,
+       "pieces.obj:4: face index 3 is out of range"},
+      {"pieces.obj", "v 0 0 zero\n", RenderView::Assembled, "pieces.obj:1: vertex coordinate"},
+      {"pieces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\ng lid\nf 1 2 3\n", RenderView::Assembled,
+       "group 'lid'"},
+      {"pieces.obj", "# nothing\n", RenderView::Assembled, "has no faces"},
+      {"report.json", "{\"model\": ", RenderView::Strip, "is not valid JSON"},
+      {"report.json", "{\"model\": \"gone.obj\"}", RenderView::Strip, "names the model 'gone.obj'"},
+      {"model.obj", "v 0 0 0\nf 1 1\n", RenderView::Strip, "model.obj"},
+  };
+  for (const Case& c : cases) {
+    TempDir tmp;
+    writeTwoCubeFolder(tmp.path());
+    writeText(tmp / c.file, c.text);
+    expectInputError(tmp.path(), c.view, c.message);
+  }
 }
 
 TEST(RenderFolder, ViewNames) {

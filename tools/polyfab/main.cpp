@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
       polyfab::cli::addExampleCommand);
   add("decompose", "Cut the polycube into cuboids and map them onto the model",
       polyfab::cli::addDecomposeCommand);
+  add("render", "Draw a decomposition (an output folder of decompose) as a PNG picture",
+      polyfab::cli::addRenderCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
