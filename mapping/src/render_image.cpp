@@ -1,4 +1,4 @@
-// Images of render.h: piece colours, text labels (stb_easy_font's quads drawn as pixel blocks)
+// Images of render.h: text labels (stb_easy_font's quads drawn as pixel blocks)
 // and copying panels into a strip.
 #include <polyfab/mapping/render.h>
 
@@ -22,34 +22,6 @@ Image::Image(int w, int h, const Eigen::Vector3f& fill)
   for (int k = 0; k < 3; ++k)
     c[k] = std::uint8_t(std::lround(std::clamp(fill[k], 0.0f, 1.0f) * 255.0f));
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = c[i % 3];
-}
-
-Eigen::Vector3f pieceColor(int id) {
-  const double golden = 0.618033988749895;
-  double hue = 0.58 + golden * double(id);
-  hue -= std::floor(hue);
-  const int parity = ((id % 2) + 2) % 2, quarter = (((id / 2) % 2) + 2) % 2;
-  const float s = parity ? 0.45f : 0.65f;
-  const float v = quarter ? 0.78f : 0.92f;
-  // HSV -> RGB
-  const float h6 = float(hue) * 6;
-  const int sector = std::min(int(h6), 5);
-  const float f = h6 - float(sector);
-  const float p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  switch (sector) {
-    case 0:
-      return {v, t, p};
-    case 1:
-      return {q, v, p};
-    case 2:
-      return {p, v, t};
-    case 3:
-      return {p, q, v};
-    case 4:
-      return {t, p, v};
-    default:
-      return {v, p, q};
-  }
 }
 
 namespace {

@@ -1,4 +1,5 @@
 // The views of render.h over an output folder of `polyfab decompose`.
+#include <polyfab/mapping/output.h>
 #include <polyfab/mapping/render.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>

@@ -1,3 +1,4 @@
+#include <polyfab/mapping/output.h>
 #include <polyfab/mapping/render.h>
 #include <polyfab/vdbcore/error.h>
 #include <tbb/global_control.h>

@@ -23,7 +23,7 @@ struct RenderMesh {
   /// Per triangle: non-zero = an interface face (a cut between pieces), drawn darker than the
   /// skin. Empty = every triangle is skin.
   std::vector<std::uint8_t> interfaceFaces;
-  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};  ///< RGB in [0,1]
+  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};  ///< RGB in [0,1]; pieces use pieceColor() of output.h
 };
 
 /// @brief Meshes rendered together; the camera fits their common bounding box.
@@ -64,10 +64,6 @@ struct Image {
 ///        bounding box). An empty scene gives a background-only image.
 /// @throw InputError for a size or sample count out of range; GeometryError when Embree fails.
 Image render(const RenderScene& scene, const RenderOptions& options = {});
-
-/// @brief The colour of piece (or cuboid) @a id: stable, and neighbouring ids differ clearly
-///        (golden-ratio hue steps, alternating saturation and value).
-Eigen::Vector3f pieceColor(int id);
 
 /// @brief Width in pixels of @a text drawn by drawText() at @a scale.
 int textWidth(const std::string& text, int scale);
