@@ -165,10 +165,13 @@ std::vector<std::string> writePieces(const fs::path& outdir, const Pieces& piece
         compactPoints(pieces, piece, int(explodedPoints.size()), remap, shift);
     explodedPoints.insert(explodedPoints.end(), pts.begin(), pts.end());
     appendFaces(piece, pieces.mirrored, false, remap, explodedFaces);
+    // Skin faces in group piece_NNN, interface (cut) faces in piece_NNN_interface.
+    const std::string interfaceName = groupName + "_interface";
     for (std::size_t f = before; f < allFaces.size(); ++f) {
-      all.groupNames.push_back(groupName);
+      const bool cut = piece.tags[f - before] == FaceTag::Interface;
+      all.groupNames.push_back(cut ? interfaceName : groupName);
       all.faceColors.push_back(colour);
-      exploded.groupNames.push_back(groupName);
+      exploded.groupNames.push_back(cut ? interfaceName : groupName);
       exploded.faceColors.push_back(colour);
     }
   }

@@ -32,62 +32,96 @@ bool interesting(std::uint8_t q) {
 }  // namespace
 
 std::vector<ConcaveEdge> findConcaveEdges(const vdbcore::Lattice& lattice) {
-  const openvdb::MaskGrid& grid = *vdbcore::maskGrid(lattice);
-  const openvdb::MaskTree& tree = grid.tree();
-
-  // The active regions: every leaf node and every active tile, each owning the voxels inside it.
-  std::vector<openvdb::CoordBBox> regions;
-  regions.reserve(tree.leafCount() + tree.activeTileCount());
-  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) regions.push_back(leaf->getNodeBoundingBox());
-  for (auto it = tree.cbeginValueOn(); it; ++it)
-    if (it.isTileValue()) regions.push_back(it.getBoundingBox());
+  using Tree = openvdb::MaskTree;
+  using Lower = Tree::RootNodeType::ChildNodeType::ChildNodeType;  // 128^3 nodes over 8^3 leaves
+  const Tree& tree = vdbcore::maskGrid(lattice)->tree();
+  const auto& planes = lattice.planes();
 
   // Inside/outside changes only across the polycube's planes, so an edge can only be concave on a
-  // line where a plane orthogonal to u meets a plane orthogonal to v: only those lines are
-  // visited, over the extent of each region.
-  const auto& planes = lattice.planes();
-  tbb::enumerable_thread_specific<std::vector<UnitEdge>> found;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, regions.size(), 64), [&](const auto& r) {
-    auto& out = found.local();
-    openvdb::tree::ValueAccessor<const openvdb::MaskTree> acc(tree);
-    for (std::size_t n = r.begin(); n != r.end(); ++n) {
-      const openvdb::CoordBBox& box = regions[n];
-      for (int axis = 0; axis < 3; ++axis) {
-        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        // Lines at plane coordinates within [min, max + 1] on u and v.
-        auto lu0 = std::lower_bound(planes[u].begin(), planes[u].end(), box.min()[u]);
-        auto lu1 = std::upper_bound(planes[u].begin(), planes[u].end(), box.max()[u] + 1);
-        auto lv0 = std::lower_bound(planes[v].begin(), planes[v].end(), box.min()[v]);
-        auto lv1 = std::upper_bound(planes[v].begin(), planes[v].end(), box.max()[v] + 1);
-        for (auto pu = lu0; pu != lu1; ++pu)
-          for (auto pv = lv0; pv != lv1; ++pv)
-            for (int t = box.min()[axis]; t <= box.max()[axis]; ++t) {
-              std::uint8_t q = 0;
-              int owner = -1;
-              for (int b = 0; b < 4; ++b) {
-                openvdb::Coord c;
-                c[axis] = t;
-                c[u] = *pu - 1 + (b & 1);
-                c[v] = *pv - 1 + (b >> 1);
-                if (acc.isValueOn(c)) {
-                  q |= std::uint8_t(1 << b);
-                  if (owner < 0) owner = b;
-                }
+  // line where a plane orthogonal to u meets a plane orthogonal to v. A region (leaf or tile) is
+  // scanned along the lines within [min, max + 1] of it; a unit edge belongs to the region that
+  // holds its first inside cell, so each edge is reported exactly once across leaves and tiles.
+  auto linesThrough = [&](int axis, const openvdb::CoordBBox& box) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    auto range = [&](int a) {
+      return std::make_pair(std::lower_bound(planes[a].begin(), planes[a].end(), box.min()[a]),
+                            std::upper_bound(planes[a].begin(), planes[a].end(), box.max()[a] + 1));
+    };
+    return std::make_pair(range(u), range(v));
+  };
+  auto anyLine = [&](const openvdb::CoordBBox& box) {
+    for (int axis = 0; axis < 3; ++axis) {
+      auto [ru, rv] = linesThrough(axis, box);
+      if (ru.first != ru.second && rv.first != rv.second) return true;
+    }
+    return false;
+  };
+  using Accessor = openvdb::tree::ValueAccessor<const Tree>;
+  auto scan = [&](const openvdb::CoordBBox& box, Accessor& acc, std::vector<UnitEdge>& out) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      auto [ru, rv] = linesThrough(axis, box);
+      for (auto pu = ru.first; pu != ru.second; ++pu)
+        for (auto pv = rv.first; pv != rv.second; ++pv)
+          for (int t = box.min()[axis]; t <= box.max()[axis]; ++t) {
+            std::uint8_t q = 0;
+            int owner = -1;
+            for (int b = 0; b < 4; ++b) {
+              openvdb::Coord c;
+              c[axis] = t;
+              c[u] = *pu - 1 + (b & 1);
+              c[v] = *pv - 1 + (b >> 1);
+              if (acc.isValueOn(c)) {
+                q |= std::uint8_t(1 << b);
+                if (owner < 0) owner = b;
               }
-              if (!interesting(q)) continue;
-              // The edge belongs to the region holding its first inside cell, so each edge is
-              // reported exactly once across leaves and tiles.
-              openvdb::Coord first;
-              first[axis] = t;
-              first[u] = *pu - 1 + (owner & 1);
-              first[v] = *pv - 1 + (owner >> 1);
-              if (!box.isInside(first)) continue;
-              openvdb::Coord p;
-              p[axis] = t;
-              p[u] = *pu;
-              p[v] = *pv;
-              out.push_back({axis, p, q});
             }
+            if (!interesting(q)) continue;
+            openvdb::Coord first;
+            first[axis] = t;
+            first[u] = *pu - 1 + (owner & 1);
+            first[v] = *pv - 1 + (owner >> 1);
+            if (!box.isInside(first)) continue;
+            openvdb::Coord p;
+            p[axis] = t;
+            p[u] = *pu;
+            p[v] = *pv;
+            out.push_back({axis, p, q});
+          }
+    }
+  };
+
+  // Regions: the leaves and 8^3 tiles of every 128^3 node (a node that no line reaches is skipped
+  // whole), plus the 128^3 and 4096^3 tiles above them.
+  std::vector<const Lower*> lowers;
+  tree.getNodes(lowers);
+  std::vector<openvdb::CoordBBox> bigTiles;
+  {
+    auto it = tree.cbeginValueOn();
+    it.setMaxDepth(Tree::ValueOnCIter::LEAF_DEPTH - 2);
+    for (; it; ++it)
+      if (anyLine(it.getBoundingBox())) bigTiles.push_back(it.getBoundingBox());
+  }
+  tbb::enumerable_thread_specific<std::vector<UnitEdge>> found;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lowers.size() + bigTiles.size(), 1),
+                    [&](const auto& r) {
+    auto& out = found.local();
+    Accessor acc(tree);
+    for (std::size_t n = r.begin(); n != r.end(); ++n) {
+      if (n >= lowers.size()) {
+        scan(bigTiles[n - lowers.size()], acc, out);
+        continue;
+      }
+      const Lower& node = *lowers[n];
+      if (!anyLine(node.getNodeBoundingBox())) continue;
+      for (auto leaf = node.cbeginChildOn(); leaf; ++leaf) {
+        const openvdb::CoordBBox box = leaf->getNodeBoundingBox();
+        if (anyLine(box)) scan(box, acc, out);
+      }
+      for (auto tile = node.cbeginValueOn(); tile; ++tile) {
+        const openvdb::CoordBBox box =
+            openvdb::CoordBBox::createCube(tile.getCoord(), Lower::ChildNodeType::DIM);
+        if (anyLine(box)) scan(box, acc, out);
       }
     }
   });

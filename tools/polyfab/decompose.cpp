@@ -111,8 +111,8 @@ int runDecompose(const DecomposeArgs& args) {
                           {"snap_tolerance", args.pair.snap.snapTolerance},
                           {"align_tolerance", args.pair.snap.alignTolerance}};
   report["version"] = POLYFAB_VERSION;
-  report["model"] = pair.modelPath;
-  report["polycube"] = pair.polycubePath;
+  report["model"] = std::filesystem::absolute(pair.modelPath).string();
+  report["polycube"] = std::filesystem::absolute(pair.polycubePath).string();
   report["pair"] = pairJson(pair);
   report["lattice"] = snapJson(pair, snapped);
   report["lattice"]["active_voxels"] = lattice.activeVoxelCount();

@@ -4,6 +4,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_reduce.h>
 
 #include <sys/sysinfo.h>
@@ -79,6 +80,160 @@ std::size_t Lattice::leafCount() const { return mGrid->grid->tree().leafCount();
 std::size_t Lattice::tileCount() const { return mGrid->grid->tree().activeTileCount(); }
 std::size_t Lattice::memoryBytes() const { return std::size_t(mGrid->grid->memUsage()); }
 
+namespace {
+
+using MaskTree = openvdb::MaskTree;
+using Int3 = std::array<int, 3>;
+
+// Inside-cell counts over boxes of the compressed grid (a 3D prefix sum), and the compressed cell
+// of each lattice coordinate.
+class CellCounter {
+ public:
+  CellCounter(const std::array<std::vector<int>, 3>& planes, const std::vector<std::uint8_t>& inside)
+      : mPlanes(planes) {
+    for (int a = 0; a < 3; ++a) mDims[a] = int(planes[a].size()) - 1;
+    mSum.assign(std::size_t(mDims[0] + 1) * (mDims[1] + 1) * (mDims[2] + 1), 0);
+    for (int k = 0; k < mDims[2]; ++k)
+      for (int j = 0; j < mDims[1]; ++j)
+        for (int i = 0; i < mDims[0]; ++i) {
+          const std::uint64_t v = inside[(std::size_t(k) * mDims[1] + j) * mDims[0] + i];
+          at(i + 1, j + 1, k + 1) = v + at(i, j + 1, k + 1) + at(i + 1, j, k + 1) +
+                                    at(i + 1, j + 1, k) - at(i, j, k + 1) - at(i, j + 1, k) -
+                                    at(i + 1, j, k) + at(i, j, k);
+        }
+  }
+
+  // Compressed cell index along axis a of lattice coordinate c; -1 / dims outside.
+  int cellOf(int a, int c) const {
+    return int(std::upper_bound(mPlanes[a].begin(), mPlanes[a].end(), c) - mPlanes[a].begin()) - 1;
+  }
+
+  // Classify the lattice box [lo, hi] (inclusive voxels): 0 all outside, 1 all inside, 2 mixed.
+  int classify(const openvdb::Coord& lo, const openvdb::Coord& hi) const {
+    Int3 c0, c1;
+    bool clipped = false;
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = cellOf(a, lo[a]);
+      c1[a] = cellOf(a, hi[a]);
+      if (c1[a] < 0 || c0[a] >= mDims[a]) return 0;
+      if (c0[a] < 0 || c1[a] >= mDims[a]) clipped = true;
+      c0[a] = std::max(c0[a], 0);
+      c1[a] = std::min(c1[a], mDims[a] - 1);
+    }
+    const std::uint64_t n = count(c0, c1);
+    if (n == 0) return 0;
+    const std::uint64_t cells =
+        std::uint64_t(c1[0] - c0[0] + 1) * (c1[1] - c0[1] + 1) * (c1[2] - c0[2] + 1);
+    return (!clipped && n == cells) ? 1 : 2;
+  }
+
+  bool inside(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0 || i >= mDims[0] || j >= mDims[1] || k >= mDims[2]) return false;
+    return count({i, j, k}, {i, j, k}) != 0;
+  }
+
+ private:
+  std::uint64_t& at(int i, int j, int k) {
+    return mSum[(std::size_t(k) * (mDims[1] + 1) + j) * (mDims[0] + 1) + i];
+  }
+  std::uint64_t get(int i, int j, int k) const {
+    return mSum[(std::size_t(k) * (mDims[1] + 1) + j) * (mDims[0] + 1) + i];
+  }
+  std::uint64_t count(const Int3& a, const Int3& b) const {
+    const int x0 = a[0], y0 = a[1], z0 = a[2], x1 = b[0] + 1, y1 = b[1] + 1, z1 = b[2] + 1;
+    return get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) + get(x0, y0, z1) +
+           get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
+  }
+
+  const std::array<std::vector<int>, 3>& mPlanes;
+  Int3 mDims;
+  std::vector<std::uint64_t> mSum;
+};
+
+// Voxel mask of one 8^3 leaf: the leaf is split by the plane crossings into sub-boxes, each wholly
+// inside or outside; inside sub-boxes set their bits word by word (word x, bit y*8+z).
+void fillLeaf(const CellCounter& cells, const openvdb::Coord& origin, MaskTree::LeafNodeType& leaf) {
+  std::array<std::array<int, 9>, 3> cut;  // sub-range starts per axis, local coordinates
+  std::array<std::array<int, 8>, 3> cellAt;
+  std::array<int, 3> parts;
+  for (int a = 0; a < 3; ++a) {
+    parts[a] = 0;
+    for (int l = 0; l < 8; ++l) {
+      const int c = cells.cellOf(a, origin[a] + l);
+      if (l == 0 || c != cellAt[a][parts[a] - 1]) {
+        cut[a][parts[a]] = l;
+        cellAt[a][parts[a]++] = c;
+      }
+    }
+    cut[a][parts[a]] = 8;
+  }
+  auto& mask = leaf.getValueMask();
+  for (int pz = 0; pz < parts[2]; ++pz)
+    for (int py = 0; py < parts[1]; ++py) {
+      // Bits of the (y, z) rectangle of this sub-range within one x word.
+      std::uint64_t bits = 0;
+      const std::uint64_t zrun = ((std::uint64_t(1) << (cut[2][pz + 1] - cut[2][pz])) - 1)
+                                 << cut[2][pz];
+      for (int y = cut[1][py]; y < cut[1][py + 1]; ++y) bits |= zrun << (8 * y);
+      for (int px = 0; px < parts[0]; ++px)
+        if (cells.inside(cellAt[0][px], cellAt[1][py], cellAt[2][pz]))
+          for (int x = cut[0][px]; x < cut[0][px + 1]; ++x)
+            mask.template getWord<std::uint64_t>(openvdb::Index(x)) |= bits;
+    }
+}
+
+// Build the part of the tree inside one node box of size 2^log2 (>= 8): a tile where the box is
+// wholly inside, nothing where it is outside, children where it is mixed.
+void buildNode(const CellCounter& cells, const openvdb::Coord& origin, int log2, MaskTree& tree) {
+  const int size = 1 << log2;
+  const int state = cells.classify(origin, origin.offsetBy(size - 1));
+  if (state == 0) return;
+  const openvdb::Index level = log2 == 3 ? 1 : log2 == 7 ? 2 : 3;
+  if (state == 1) {
+    tree.addTile(level, origin, true, true);
+    return;
+  }
+  if (log2 == 3) {
+    fillLeaf(cells, origin, *tree.touchLeaf(origin));
+    return;
+  }
+  const int childLog2 = log2 == 7 ? 3 : 7;
+  const int childSize = 1 << childLog2;
+  for (int x = 0; x < size; x += childSize)
+    for (int y = 0; y < size; y += childSize)
+      for (int z = 0; z < size; z += childSize)
+        buildNode(cells, origin.offsetBy(x, y, z), childLog2, tree);
+}
+
+// The interior tree, built per 128^3 node in parallel into thread-local trees that are merged by
+// moving their (disjoint) nodes: no voxel is visited outside the leaves the surface crosses.
+MaskTree::Ptr buildInteriorTree(const std::array<std::vector<int>, 3>& planes,
+                                const std::vector<std::uint8_t>& inside) {
+  const CellCounter cells(planes, inside);
+  // 128^3 node origins covering the lattice box.
+  std::vector<openvdb::Coord> nodes;
+  std::array<int, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = planes[a].front() & ~127;
+    hi[a] = planes[a].back() - 1;
+  }
+  for (int x = lo[0]; x <= hi[0]; x += 128)
+    for (int y = lo[1]; y <= hi[1]; y += 128)
+      for (int z = lo[2]; z <= hi[2]; z += 128) nodes.emplace_back(x, y, z);
+  tbb::enumerable_thread_specific<MaskTree> trees(false);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes.size(), 4), [&](const auto& r) {
+    MaskTree& tree = trees.local();
+    for (std::size_t n = r.begin(); n != r.end(); ++n) buildNode(cells, nodes[n], 7, tree);
+  });
+  auto tree = std::make_shared<MaskTree>(false);
+  for (auto& t : trees) tree->merge(t, openvdb::MERGE_NODES);
+  // Whole 4096^3 nodes that came out as 128^3 tiles everywhere collapse to one tile.
+  openvdb::tools::prune(*tree);
+  return tree;
+}
+
+}  // namespace
+
 Lattice Lattice::fromCells(std::array<std::vector<int>, 3> planes, std::vector<std::uint8_t> inside,
                            double scale, const Eigen::Vector3d& offset, int resolution) {
   initializeOpenVdb();
@@ -97,39 +252,7 @@ Lattice Lattice::fromCells(std::array<std::vector<int>, 3> planes, std::vector<s
   lattice.mOffset = offset;
   lattice.mResolution = resolution;
 
-  // Runs of inside cells along x become boxes, filled sparsely (tiles where they fit). Each row
-  // (j,k) is filled into its own tree in parallel; the trees are merged in row order.
-  const auto& P = lattice.mPlanes;
-  using TreeT = openvdb::MaskTree;
-  auto fillRows = [&](const tbb::blocked_range<int>& rows, TreeT& tree) {
-    for (int row = rows.begin(); row != rows.end(); ++row) {
-      const int j = row % d[1], k = row / d[1];
-      int i = 0;
-      while (i < d[0]) {
-        if (!lattice.inside(i, j, k)) {
-          ++i;
-          continue;
-        }
-        int e = i;
-        while (e < d[0] && lattice.inside(e, j, k)) ++e;
-        openvdb::CoordBBox box(openvdb::Coord(P[0][i], P[1][j], P[2][k]),
-                               openvdb::Coord(P[0][e] - 1, P[1][j + 1] - 1, P[2][k + 1] - 1));
-        tree.sparseFill(box, true, true);
-        i = e;
-      }
-    }
-  };
-  struct Body {
-    decltype(fillRows)& fill;
-    std::unique_ptr<TreeT> tree = std::make_unique<TreeT>(false);
-    Body(decltype(fillRows)& f) : fill(f) {}
-    Body(Body& o, tbb::split) : fill(o.fill) {}
-    void operator()(const tbb::blocked_range<int>& r) { fill(r, *tree); }
-    void join(Body& o) { tree->topologyUnion(*o.tree); }
-  } body(fillRows);
-  tbb::parallel_deterministic_reduce(tbb::blocked_range<int>(0, d[1] * d[2], 16), body);
-  openvdb::tools::prune(*body.tree);
-  lattice.mGrid->grid = openvdb::MaskGrid::create(openvdb::MaskTree::Ptr(body.tree.release()));
+  lattice.mGrid->grid = openvdb::MaskGrid::create(buildInteriorTree(lattice.mPlanes, lattice.mInside));
   lattice.mGrid->grid->setName("interior");
   lattice.mGrid->grid->setGridClass(openvdb::GRID_UNKNOWN);
   // Index space = lattice cells; world = polycube coordinates (lattice / scale + offset).
