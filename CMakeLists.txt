@@ -53,12 +53,15 @@ set_target_properties(polyfab PROPERTIES EXPORT_NAME polyfab)
 if(POLYFAB_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
+# Benchmarks before tests: test_sweep checks the benchmarks' dense baseline against the engine.
 if(POLYFAB_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
 endif()
 if(POLYFAB_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(POLYFAB_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()
 
 # Install and export: find_package(polyfab CONFIG) gives polyfab::vdbcore, ::sweep, ::mapping, ::polyfab.

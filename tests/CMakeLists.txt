@@ -16,6 +16,9 @@ target_compile_definitions(polyfab_test_common PUBLIC
 # One executable per module folder: tests/<module>/*_test.cpp
 function(polyfab_test_suite module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT TARGET polyfab_baseline)
+    list(FILTER sources EXCLUDE REGEX "/baseline_test\\.cpp$")
+  endif()
   if(NOT sources)
     return()
   endif()
@@ -26,6 +29,10 @@ endfunction()
 
 polyfab_test_suite(vdbcore OpenVDB::openvdb TBB::tbb)
 polyfab_test_suite(sweep OpenVDB::openvdb TBB::tbb)
+# The dense baseline of the benchmarks is checked against the engine in test_sweep.
+if(TARGET polyfab_baseline AND TARGET test_sweep)
+  target_link_libraries(test_sweep PRIVATE polyfab_baseline)
+endif()
 polyfab_test_suite(mapping)
 polyfab_test_suite(tools)
 if(TARGET test_tools)

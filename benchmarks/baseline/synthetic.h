@@ -1,0 +1,29 @@
+#pragma once
+/// @file synthetic.h
+/// @brief Polycubes built in code for the baseline test and the benchmarks: a set of unit cells
+///        turned into its closed, outward boundary surface (two triangles per boundary square).
+
+#include <polyfab/vdbcore/pair.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace polyfab::baseline {
+
+/// @brief A dense set of unit cells [0, dims) (x fastest), 1 = inside.
+struct CellSet {
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
+  std::vector<std::uint8_t> inside;
+  bool operator()(int i, int j, int k) const;
+};
+
+/// @brief The polycube bounded by the boundary squares of @a cells, as a surface pair (model =
+///        polycube; only the polycube side is meaningful).
+vdbcore::MeshPair pairFromCells(const CellSet& cells);
+
+/// @brief A union of @a boxes random boxes in a @a size^3 grid, each overlapping an earlier one,
+///        identical on every platform for a seed.
+CellSet randomBoxUnion(std::uint32_t seed, int boxes = 12, int size = 16);
+
+}  // namespace polyfab::baseline
