@@ -26,7 +26,7 @@ foreach(src ${bench_sources})
   # Smoke: the smallest resolution once, so that no benchmark rots (benchmarks/run --smoke).
   if(POLYFAB_BUILD_TESTS)
     add_test(NAME bench_smoke_${name}
-      COMMAND ${name} --benchmark_filter=/64$ --benchmark_min_time=0.01)
+      COMMAND ${name} --benchmark_filter=/64/ --benchmark_min_time=0.01)
     set_tests_properties(bench_smoke_${name} PROPERTIES TIMEOUT 120 LABELS bench)
   endif()
 endforeach()
