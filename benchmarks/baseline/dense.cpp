@@ -80,19 +80,18 @@ DenseLattice voxelize(const vdbcore::SnappedPolycube& polycube) {
         if (coversColumn(P, tri, sigma, out.min[0] + i + 0.5, out.min[1] + j + 0.5))
           out.cells[out.index(i, j, k)] ^= 1;
   }
-  // Running parity up each column; the toggle on the top plane lands in the padding.
-  const std::size_t stride = std::size_t(out.padded()[0]) * std::size_t(out.padded()[1]);
-  for (int j = 0; j < out.dims[1]; ++j)
-    for (int i = 0; i < out.dims[0]; ++i) {
-      std::uint8_t* cell = &out.cells[out.index(i, j, 0)];
-      std::uint8_t parity = 0;
-      for (int k = 0; k < out.dims[2]; ++k, cell += stride) {
-        parity ^= *cell;
-        *cell = parity;
-        out.insideCount += parity;
-      }
-      *cell = 0;
+  // Running parity up every column, swept plane by plane so that memory is read in order; the
+  // toggles on the top plane land in the padding and are cleared.
+  const std::size_t plane = std::size_t(out.padded()[0]) * std::size_t(out.padded()[1]);
+  for (int k = 0; k <= out.dims[2]; ++k) {
+    std::uint8_t* cell = out.cells.data() + std::size_t(k + 1) * plane;
+    const std::uint8_t* below = cell - plane;
+    for (std::size_t n = 0; n < plane; ++n) {
+      cell[n] ^= below[n];
+      if (k == out.dims[2]) cell[n] = 0;
+      out.insideCount += cell[n];
     }
+  }
   return out;
 }
 
