@@ -114,11 +114,19 @@ TEST(Sweep, AdjacencyOfGoodU) {
 
 TEST(Sweep, StretchedAndShiftedLatticeGivesTheSamePieces) {
   // Non-unit cells over a negative origin: sparse tiles and leaves straddle node boundaries.
-  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
-    Voxels v = randomBoxes(seed);
-    for (CutMode mode : {CutMode::Paper, CutMode::Local}) {
-      auto d = run(v, mode, 13, Vec3i(-40, 7, -3));
-      EXPECT_EQ(boxesOf(d, 13, Vec3i(-40, 7, -3)), referencePieces(v, mode)) << "seed " << seed;
+  // Stretch 64 puts whole 128^3 tiles inside the solid, 13 and 67 leave them unaligned.
+  for (int stretch : {13, 64, 67}) {
+    for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+      Voxels v = randomBoxes(seed);
+      const Vec3i origin(-40 * stretch, 7, -3);
+      for (CutMode mode : {CutMode::Paper, CutMode::Local}) {
+        auto lattice = latticeFromVoxels(v, stretch, origin);
+        EXPECT_EQ(lattice.activeVoxelCount(), v.count() * std::uint64_t(stretch * stretch * stretch));
+        sweep::SweepOptions options;
+        options.mode = mode;
+        auto d = sweep::decompose(lattice, options);
+        EXPECT_EQ(boxesOf(d, stretch, origin), referencePieces(v, mode)) << "seed " << seed;
+      }
     }
   }
 }

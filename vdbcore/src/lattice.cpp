@@ -1,4 +1,3 @@
-#include <openvdb/tools/Prune.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/lattice_grid.h>
 
@@ -111,10 +110,17 @@ class CellCounter {
   // Classify the lattice box [lo, hi] (inclusive voxels): 0 all outside, 1 all inside, 2 mixed.
   int classify(const openvdb::Coord& lo, const openvdb::Coord& hi) const {
     Int3 c0, c1;
-    bool clipped = false;
     for (int a = 0; a < 3; ++a) {
       c0[a] = cellOf(a, lo[a]);
       c1[a] = cellOf(a, hi[a]);
+    }
+    return classifyCells(c0, c1);
+  }
+
+  // The same from the compressed cells of the box's corners.
+  int classifyCells(Int3 c0, Int3 c1) const {
+    bool clipped = false;
+    for (int a = 0; a < 3; ++a) {
       if (c1[a] < 0 || c0[a] >= mDims[a]) return 0;
       if (c0[a] < 0 || c1[a] >= mDims[a]) clipped = true;
       c0[a] = std::max(c0[a], 0);
@@ -182,27 +188,36 @@ void fillLeaf(const CellCounter& cells, const openvdb::Coord& origin, MaskTree::
     }
 }
 
-// Build the part of the tree inside one node box of size 2^log2 (>= 8): a tile where the box is
-// wholly inside, nothing where it is outside, children where it is mixed.
-void buildNode(const CellCounter& cells, const openvdb::Coord& origin, int log2, MaskTree& tree) {
-  const int size = 1 << log2;
-  const int state = cells.classify(origin, origin.offsetBy(size - 1));
+using Accessor = openvdb::tree::ValueAccessor<MaskTree>;
+
+// Build the part of the tree inside one 128^3 node box: a tile where the box is wholly inside,
+// nothing where it is outside; else per 8^3 child a tile, nothing or a leaf. The children's
+// compressed cells come from the 16 child boundaries per axis, not a search per child.
+void buildNode(const CellCounter& cells, const openvdb::Coord& origin, Accessor& acc) {
+  const int state = cells.classify(origin, origin.offsetBy(127));
   if (state == 0) return;
-  const openvdb::Index level = log2 == 3 ? 1 : log2 == 7 ? 2 : 3;
   if (state == 1) {
-    tree.addTile(level, origin, true, true);
+    acc.addTile(2, origin, true, true);
     return;
   }
-  if (log2 == 3) {
-    fillLeaf(cells, origin, *tree.touchLeaf(origin));
-    return;
-  }
-  const int childLog2 = log2 == 7 ? 3 : 7;
-  const int childSize = 1 << childLog2;
-  for (int x = 0; x < size; x += childSize)
-    for (int y = 0; y < size; y += childSize)
-      for (int z = 0; z < size; z += childSize)
-        buildNode(cells, origin.offsetBy(x, y, z), childLog2, tree);
+  std::array<std::array<int, 16>, 3> first, last;
+  for (int a = 0; a < 3; ++a)
+    for (int c = 0; c < 16; ++c) {
+      first[a][c] = cells.cellOf(a, origin[a] + 8 * c);
+      last[a][c] = cells.cellOf(a, origin[a] + 8 * c + 7);
+    }
+  for (int x = 0; x < 16; ++x)
+    for (int y = 0; y < 16; ++y)
+      for (int z = 0; z < 16; ++z) {
+        const int child = cells.classifyCells({first[0][x], first[1][y], first[2][z]},
+                                              {last[0][x], last[1][y], last[2][z]});
+        if (child == 0) continue;
+        const openvdb::Coord o = origin.offsetBy(8 * x, 8 * y, 8 * z);
+        if (child == 1)
+          acc.addTile(1, o, true, true);
+        else
+          fillLeaf(cells, o, *acc.touchLeaf(o));
+      }
 }
 
 // The interior tree, built per 128^3 node in parallel into thread-local trees that are merged by
@@ -222,13 +237,11 @@ MaskTree::Ptr buildInteriorTree(const std::array<std::vector<int>, 3>& planes,
       for (int z = lo[2]; z <= hi[2]; z += 128) nodes.emplace_back(x, y, z);
   tbb::enumerable_thread_specific<MaskTree> trees(false);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes.size(), 4), [&](const auto& r) {
-    MaskTree& tree = trees.local();
-    for (std::size_t n = r.begin(); n != r.end(); ++n) buildNode(cells, nodes[n], 7, tree);
+    Accessor acc(trees.local());
+    for (std::size_t n = r.begin(); n != r.end(); ++n) buildNode(cells, nodes[n], acc);
   });
   auto tree = std::make_shared<MaskTree>(false);
-  for (auto& t : trees) tree->merge(t, openvdb::MERGE_NODES);
-  // Whole 4096^3 nodes that came out as 128^3 tiles everywhere collapse to one tile.
-  openvdb::tools::prune(*tree);
+  for (auto& t : trees) tree->merge(t, openvdb::MERGE_ACTIVE_STATES);
   return tree;
 }
 
