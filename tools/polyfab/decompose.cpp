@@ -68,6 +68,7 @@ void writeCuboids(const std::filesystem::path& path, const vdbcore::SnappedPolyc
 }
 
 int runDecompose(const DecomposeArgs& args) {
+  args.pair.check();
   if (args.until != "lattice" && args.until != "cuboids" && args.until != "pieces")
     throw InputError("", 0, "unknown --until '" + args.until + "'", "use lattice, cuboids or pieces");
   if (args.until == "pieces" && args.outDir.empty())

@@ -27,6 +27,7 @@ std::string box(const nlohmann::ordered_json& b) {
 }
 
 int runInfo(const InfoArgs& args) {
+  args.pair.check();
   const auto pair = vdbcore::loadPair(args.pair.model, args.pair.polycube);
   const auto snapped = vdbcore::snapPolycube(pair, args.pair.snap);
   const auto lattice = vdbcore::rasterize(snapped);

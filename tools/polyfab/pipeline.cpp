@@ -1,5 +1,6 @@
 #include "pipeline.h"
 
+#include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
 
 #include <unistd.h>
@@ -22,12 +23,22 @@ void addPairArgs(CLI::App& app, PairArgs& args) {
   auto* scale = app.add_option("-s,--scale", args.snap.scale,
                                "Lattice = polycube coordinates x S (for integer polycubes)");
   res->excludes(scale);
+  args.resolutionOption = res;
+  args.scaleOption = scale;
   app.add_option("--snap-tolerance", args.snap.snapTolerance,
                  "Planes closer than this fraction of the longest side are one plane")
       ->capture_default_str();
   app.add_option("--align-tolerance", args.snap.alignTolerance,
                  "Largest face deviation from its plane, as a fraction of the longest side")
       ->capture_default_str();
+}
+
+void PairArgs::check() const {
+  if (resolutionOption && resolutionOption->count() && snap.resolution <= 0)
+    throw InputError("", 0, "--resolution " + std::to_string(snap.resolution) + " is not positive",
+                     "give the number of lattice cells along the longest side, e.g. 256");
+  if (scaleOption && scaleOption->count() && !(snap.scale > 0))
+    throw InputError("", 0, "--scale must be positive", "give a factor such as 1 or 4");
 }
 
 namespace {

@@ -16,6 +16,10 @@ struct PairArgs {
   std::string model;
   std::string polycube;
   vdbcore::SnapOptions snap;
+  CLI::Option* resolutionOption = nullptr;
+  CLI::Option* scaleOption = nullptr;
+  /// @throw InputError for an explicit --resolution or --scale that is not positive.
+  void check() const;
 };
 
 /// Positional MODEL POLYCUBE and the lattice options (--resolution, --scale, --snap-tolerance,
