@@ -34,7 +34,7 @@ if(POLYFAB_WERROR)
   target_compile_options(polyfab_warnings INTERFACE -Werror)
 endif()
 if(POLYFAB_SANITIZE)
-  add_compile_options(-fsanitize=${POLYFAB_SANITIZE} -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=${POLYFAB_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${POLYFAB_SANITIZE})
 endif()
 

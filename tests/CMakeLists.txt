@@ -39,7 +39,14 @@ if(TARGET test_tools)
   add_dependencies(test_tools polyfab_cli)
 endif()
 
-add_subdirectory(consumer)
+# The installed package works from another project, with the README's example as its code.
+add_test(NAME Consumer.BuildsAgainstTheInstallTree
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(Consumer.BuildsAgainstTheInstallTree PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME Readme.LibraryExampleIsTheConsumer
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_readme.cmake)
 
 # White-box tests of the mapping module's quadding (private header).
 if(TARGET test_mapping)

@@ -1,7 +1,6 @@
 // Concave lattice edges, found by a TBB pass over the sparse grid's active leaves and tiles.
 #include <polyfab/sweep/decomposition.h>
 #include <polyfab/vdbcore/lattice_grid.h>
-
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -103,28 +102,28 @@ std::vector<ConcaveEdge> findConcaveEdges(const vdbcore::Lattice& lattice) {
       if (anyLine(it.getBoundingBox())) bigTiles.push_back(it.getBoundingBox());
   }
   tbb::enumerable_thread_specific<std::vector<UnitEdge>> found;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lowers.size() + bigTiles.size(), 1),
-                    [&](const auto& r) {
-    auto& out = found.local();
-    Accessor acc(tree);
-    for (std::size_t n = r.begin(); n != r.end(); ++n) {
-      if (n >= lowers.size()) {
-        scan(bigTiles[n - lowers.size()], acc, out);
-        continue;
-      }
-      const Lower& node = *lowers[n];
-      if (!anyLine(node.getNodeBoundingBox())) continue;
-      for (auto leaf = node.cbeginChildOn(); leaf; ++leaf) {
-        const openvdb::CoordBBox box = leaf->getNodeBoundingBox();
-        if (anyLine(box)) scan(box, acc, out);
-      }
-      for (auto tile = node.cbeginValueOn(); tile; ++tile) {
-        const openvdb::CoordBBox box =
-            openvdb::CoordBBox::createCube(tile.getCoord(), Lower::ChildNodeType::DIM);
-        if (anyLine(box)) scan(box, acc, out);
-      }
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, lowers.size() + bigTiles.size(), 1), [&](const auto& r) {
+        auto& out = found.local();
+        Accessor acc(tree);
+        for (std::size_t n = r.begin(); n != r.end(); ++n) {
+          if (n >= lowers.size()) {
+            scan(bigTiles[n - lowers.size()], acc, out);
+            continue;
+          }
+          const Lower& node = *lowers[n];
+          if (!anyLine(node.getNodeBoundingBox())) continue;
+          for (auto leaf = node.cbeginChildOn(); leaf; ++leaf) {
+            const openvdb::CoordBBox box = leaf->getNodeBoundingBox();
+            if (anyLine(box)) scan(box, acc, out);
+          }
+          for (auto tile = node.cbeginValueOn(); tile; ++tile) {
+            const openvdb::CoordBBox box =
+                openvdb::CoordBBox::createCube(tile.getCoord(), Lower::ChildNodeType::DIM);
+            if (anyLine(box)) scan(box, acc, out);
+          }
+        }
+      });
 
   std::vector<UnitEdge> all;
   for (auto& v : found) all.insert(all.end(), v.begin(), v.end());

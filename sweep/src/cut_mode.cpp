@@ -7,9 +7,12 @@ namespace polyfab::sweep {
 
 const char* toString(CutMode mode) {
   switch (mode) {
-    case CutMode::Paper: return "paper";
-    case CutMode::Local: return "local";
-    case CutMode::Minimal: return "minimal";
+    case CutMode::Paper:
+      return "paper";
+    case CutMode::Local:
+      return "local";
+    case CutMode::Minimal:
+      return "minimal";
   }
   return "unknown";
 }
@@ -22,8 +25,8 @@ CutMode cutModeFromString(const std::string& name) {
 }
 
 std::size_t Decomposition::internalCount() const {
-  return std::size_t(std::count_if(cuboids.begin(), cuboids.end(),
-                                   [](const Cuboid& c) { return c.internal; }));
+  return std::size_t(
+      std::count_if(cuboids.begin(), cuboids.end(), [](const Cuboid& c) { return c.internal; }));
 }
 
 }  // namespace polyfab::sweep

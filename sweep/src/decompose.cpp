@@ -30,7 +30,8 @@ struct UnionFind {
 // The compressed grid with its interior faces and their cross-section regions.
 class CellGrid {
  public:
-  explicit CellGrid(const vdbcore::Lattice& lattice) : mLattice(lattice), mDims(lattice.cellDims()) {
+  explicit CellGrid(const vdbcore::Lattice& lattice)
+      : mLattice(lattice), mDims(lattice.cellDims()) {
     buildRegions();
   }
 
@@ -123,10 +124,10 @@ int planeIndex(const std::vector<int>& planes, int coordinate) {
 // A concave edge over one compressed cell along its axis, with its candidate cut regions.
 struct EdgeCell {
   int axis;
-  int planeU, planeV;  // plane indices of the line
+  int planeU, planeV;          // plane indices of the line
   std::array<int, 2> regions;  // interior face on the u-plane / on the v-plane, -1 when none
   bool nonManifold;
-  std::array<int, 4> cells;    // incident compressed cells by quadrant, -1 when outside
+  std::array<int, 4> cells;  // incident compressed cells by quadrant, -1 when outside
 };
 
 std::vector<EdgeCell> edgeCells(const vdbcore::Lattice& lattice, const CellGrid& grid,
@@ -139,8 +140,10 @@ std::vector<EdgeCell> edgeCells(const vdbcore::Lattice& lattice, const CellGrid&
     const int pv = planeIndex(planes[v], e.position[v]);
     // Compressed cells along a covered by the run.
     auto k0 = int(std::upper_bound(planes[a].begin(), planes[a].end(), e.position[a]) -
-                  planes[a].begin()) - 1;
-    for (int k = k0; k + 1 < int(planes[a].size()) && planes[a][k] < e.position[a] + e.length; ++k) {
+                  planes[a].begin()) -
+              1;
+    for (int k = k0; k + 1 < int(planes[a].size()) && planes[a][k] < e.position[a] + e.length;
+         ++k) {
       EdgeCell ec{a, pu, pv, {-1, -1}, e.nonManifold(), {-1, -1, -1, -1}};
       for (int q = 0; q < 4; ++q)
         if (e.quadrants >> q & 1) {
@@ -211,9 +214,7 @@ struct Component {
   Vec3i lo = Vec3i::Constant(std::numeric_limits<int>::max());
   Vec3i hi = Vec3i::Constant(-1);
   std::size_t cells = 0;
-  bool isBox() const {
-    return std::size_t((hi - lo + Vec3i::Ones()).cast<long>().prod()) == cells;
-  }
+  bool isBox() const { return std::size_t((hi - lo + Vec3i::Ones()).cast<long>().prod()) == cells; }
 };
 
 std::vector<Component> components(const CellGrid& grid, const Labelling& l) {
@@ -286,8 +287,8 @@ Decomposition decompose(const vdbcore::Lattice& lattice, const SweepOptions& opt
                            std::to_string(out.nonManifoldEdgeCount) +
                            " lattice edges (2 diagonal cells inside), first at lattice (" +
                            std::to_string(e.position[0]) + ", " + std::to_string(e.position[1]) +
-                           ", " + std::to_string(e.position[2]) + ") along " +
-                           "xyz"[e.axis] + "; cut there as a concave edge on both planes");
+                           ", " + std::to_string(e.position[2]) + ") along " + "xyz"[e.axis] +
+                           "; cut there as a concave edge on both planes");
   }
   report(0.3, "cut planes");
 
@@ -363,8 +364,9 @@ Decomposition decompose(const vdbcore::Lattice& lattice, const SweepOptions& opt
     });
     l.count = next;
     comps = components(grid, l);
-    out.warnings.push_back(std::to_string(split) +
-                           " cells of pieces that were not boxes were split into their own cuboids");
+    out.warnings.push_back(
+        std::to_string(split) +
+        " cells of pieces that were not boxes were split into their own cuboids");
   }
   report(0.8, "cuboids");
 

@@ -3,7 +3,6 @@
 #include <polyfab/sweep/decomposition.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/lattice_grid.h>
-
 #include <unistd.h>
 
 #include <atomic>
@@ -19,10 +18,10 @@ void writeLabelGrid(const vdbcore::Lattice& lattice, const Decomposition& decomp
   grid->setName("labels");
   grid->setTransform(vdbcore::maskGrid(lattice)->transform().copy());
   for (const auto& c : decomposition.cuboids)
-    grid->tree().sparseFill(openvdb::CoordBBox(openvdb::Coord(c.min[0], c.min[1], c.min[2]),
-                                               openvdb::Coord(c.max[0] - 1, c.max[1] - 1,
-                                                              c.max[2] - 1)),
-                            c.id, true);
+    grid->tree().sparseFill(
+        openvdb::CoordBBox(openvdb::Coord(c.min[0], c.min[1], c.min[2]),
+                           openvdb::Coord(c.max[0] - 1, c.max[1] - 1, c.max[2] - 1)),
+        c.id, true);
   grid->insertMeta("polyfab_cut_mode", openvdb::StringMetadata(toString(decomposition.mode)));
   grid->insertMeta("polyfab_cuboids", openvdb::Int32Metadata(int(decomposition.cuboids.size())));
   static std::atomic<int> counter{0};

@@ -26,8 +26,8 @@ TempDir::TempDir() {
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "polyfab";
   for (char& c : name)
     if (c == '/') c = '_';
-  mPath = fs::temp_directory_path() /
-          ("polyfab-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + name);
+  mPath = fs::temp_directory_path() / ("polyfab-test-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(counter++) + "-" + name);
   fs::remove_all(mPath);
   fs::create_directories(mPath);
 }
@@ -49,7 +49,6 @@ std::string readText(const fs::path& path) {
   ss << in.rdbuf();
   return ss.str();
 }
-
 
 CliResult runCli(const std::vector<std::string>& args) {
   TempDir capture;

@@ -45,6 +45,6 @@ CliResult runCli(const std::vector<std::string>& args);
 }  // namespace polyfab::test
 
 /// Skip the current test with a message when a shared data file is absent.
-#define POLYFAB_SHARED_OR_SKIP(var, relative)                                       \
-  const std::filesystem::path var = ::polyfab::test::sharedData(relative);          \
+#define POLYFAB_SHARED_OR_SKIP(var, relative)                              \
+  const std::filesystem::path var = ::polyfab::test::sharedData(relative); \
   if (var.empty()) GTEST_SKIP() << "../shared/data/" << relative << " is absent; skipped"

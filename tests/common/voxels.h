@@ -47,13 +47,16 @@ struct Box {
   Eigen::Vector3i min, max;
   bool internal = false;
   bool operator<(const Box& o) const;
-  bool operator==(const Box& o) const { return min == o.min && max == o.max && internal == o.internal; }
+  bool operator==(const Box& o) const {
+    return min == o.min && max == o.max && internal == o.internal;
+  }
 };
 
 /// Brute-force cuts on the dense grid: concave edges per voxel edge, then paper (whole planes) or
 /// local (2D-connected cross-section parts touching an edge) cuts, then BFS labelling. Returns
 /// the pieces' bounding boxes with their internal flags, sorted, and whether every piece is a box.
-std::vector<Box> referencePieces(const Voxels& voxels, sweep::CutMode mode, bool* allBoxes = nullptr);
+std::vector<Box> referencePieces(const Voxels& voxels, sweep::CutMode mode,
+                                 bool* allBoxes = nullptr);
 
 /// Cuboids of a decomposition as sorted Boxes (scaled back by @a stretch and @a origin).
 std::vector<Box> boxesOf(const sweep::Decomposition& d, int stretch = 1,

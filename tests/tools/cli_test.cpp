@@ -1,9 +1,10 @@
 // The polyfab command line as a user meets it: exit codes, one-line errors, reports, files.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "test_common.h"
@@ -30,7 +31,8 @@ struct Example {
   explicit Example(const std::string& name = "u") {
     auto r = runCli({"example", name, "-o", dir.path().string(), "--refine", "2", "-q"});
     EXPECT_EQ(r.exitCode, 0) << r.err;
-    const std::string stem = name.find(':') == std::string::npos ? name : "random-" + name.substr(7);
+    const std::string stem =
+        name.find(':') == std::string::npos ? name : "random-" + name.substr(7);
     model = (dir / (stem + "_model.obj")).string();
     polycube = (dir / (stem + "_polycube.obj")).string();
   }
@@ -120,7 +122,8 @@ TEST(Cli, BadInputGivesOneLineAndExitOne) {
 }
 
 TEST(Cli, SelfTouchingPolycubeIsReportedWithItsLocation) {
-  auto r = runCli({"info", pairFile("touching_model.obj"), pairFile("touching_polycube.obj"), "-s", "1"});
+  auto r = runCli(
+      {"info", pairFile("touching_model.obj"), pairFile("touching_polycube.obj"), "-s", "1"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("touches itself along 1 lattice edges, first at lattice (1, 1, 0) along z"),
             std::string::npos)
@@ -214,7 +217,8 @@ TEST(Cli, FailedRunsLeaveNoOutput) {
   Example u;
   TempDir out;
   // A bad polycube: the output folder is never created.
-  auto r = runCli({"decompose", u.model, pairFile("rotated_polycube.obj"), "-o", (out / "x").string()});
+  auto r =
+      runCli({"decompose", u.model, pairFile("rotated_polycube.obj"), "-o", (out / "x").string()});
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_FALSE(fs::exists(out / "x"));
   // An output folder under a regular file.
@@ -241,8 +245,8 @@ TEST(Cli, FormatsAndVolumePairs) {
   Example u;
   TempDir out;
   for (const char* format : {"stl", "ply"}) {
-    auto r = runCli({"decompose", u.model, u.polycube, "-o", (out / format).string(), "-f", format,
-                     "-q"});
+    auto r = runCli(
+        {"decompose", u.model, u.polycube, "-o", (out / format).string(), "-f", format, "-q"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(fs::is_regular_file(out / format / (std::string("piece_000.") + format)));
   }
@@ -282,6 +286,56 @@ TEST(Cli, CherchiCountsAtScaleOne) {
     EXPECT_EQ(r.out.rfind(expected, 0), 0u) << c.dir << " " << c.suffix << ": " << r.out;
   }
   if (ran == 0) GTEST_SKIP() << "../shared/data/cherchi2016 is absent; skipped";
+}
+
+// Every shared pair in every cut mode: closed balls whose volumes add up to the model's within 1%,
+// and an assembly and exploded view with one skin group per piece.
+TEST(Cli, EverySharedPairInEveryModeGivesClosedPiecesThatAddUp) {
+  const char* pairs[][2] = {
+      {"cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh"},
+      {"cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"},
+      {"cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"},
+      {"cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"},
+      {"huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj"},
+      {"huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"},
+      {"huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"},
+      {"huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk"},
+  };
+  int ran = 0;
+  TempDir out;
+  for (const auto& p : pairs) {
+    auto m = sharedData(p[0]), c = sharedData(p[1]);
+    if (m.empty() || c.empty()) continue;
+    ++ran;
+    std::size_t paper = 0, local = 0, minimal = 0;
+    for (const char* mode : {"paper", "local", "minimal"}) {
+      const fs::path dir = out / (std::to_string(ran) + mode);
+      auto r =
+          runCli({"decompose", m.string(), c.string(), "-o", dir.string(), "--cuts", mode, "-q"});
+      ASSERT_EQ(r.exitCode, 0) << p[0] << " " << mode << ": " << r.err;
+      const json j = readJson(dir / "report.json");
+      const std::size_t n = j["counts"]["pieces"];
+      (std::string(mode) == "paper" ? paper : std::string(mode) == "local" ? local : minimal) = n;
+      EXPECT_EQ(j["totals"]["balls"].get<std::size_t>(), n) << p[0] << " " << mode;
+      EXPECT_LT(std::abs(j["totals"]["volume_error"].get<double>()), 0.01) << p[0] << " " << mode;
+      for (const char* view : {"pieces.obj", "exploded.obj"}) {
+        const std::string text = readText(dir / view);
+        std::size_t groups = 0;
+        for (std::size_t at = text.find("\ng piece_"); at != std::string::npos;
+             at = text.find("\ng piece_", at + 1))
+          if (text.compare(text.find('\n', at + 1) - 10, 10, "_interface") != 0) ++groups;
+        // Skin groups may repeat (interleaved with interface groups) but every piece has one.
+        EXPECT_GE(groups, n) << p[0] << " " << view;
+        char last[32];
+        std::snprintf(last, sizeof last, "\ng piece_%03zu\n", n - 1);
+        EXPECT_NE(text.find(last), std::string::npos)
+            << p[0] << " " << view << ": no group for the last piece";
+      }
+    }
+    EXPECT_LE(minimal, local) << p[0];
+    EXPECT_LE(local, paper) << p[0];
+  }
+  if (ran == 0) GTEST_SKIP() << "../shared/data is absent; skipped";
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include <polyfab/vdbcore/examples.h>
 #include <polyfab/vdbcore/lattice_grid.h>
 #include <polyfab/vdbcore/pair.h>
-
 #include <tbb/global_control.h>
 
 #include <random>
@@ -20,7 +19,8 @@ struct Snapped {
   int cells = 0;
 };
 
-Snapped snapExample(const std::string& name, double scale, const Vector3d& shift = Vector3d::Zero()) {
+Snapped snapExample(const std::string& name, double scale,
+                    const Vector3d& shift = Vector3d::Zero()) {
   auto ex = vdbcore::makeExample(name, {2});
   Snapped s{vdbcore::makePair(ex.modelSurface, ex.polycubeSurface), {}, ex.cellCount};
   for (auto& p : s.pair.polycubePoints) p += shift;
@@ -105,8 +105,9 @@ TEST(Lattice, SameGridForAnyThreadCount) {
     lattices.push_back(vdbcore::rasterize(s.polycube));
   }
   for (std::size_t i = 1; i < lattices.size(); ++i) {
-    EXPECT_TRUE(vdbcore::maskGrid(lattices[0])->tree().hasSameTopology(
-        vdbcore::maskGrid(lattices[i])->tree()));
+    EXPECT_TRUE(vdbcore::maskGrid(lattices[0])
+                    ->tree()
+                    .hasSameTopology(vdbcore::maskGrid(lattices[i])->tree()));
     EXPECT_EQ(lattices[0].leafCount(), lattices[i].leafCount());
     EXPECT_EQ(lattices[0].tileCount(), lattices[i].tileCount());
   }

@@ -138,7 +138,8 @@ TEST(Pair, VolumePairsCompareElementsAsVertexSets) {
 
 TEST(Pair, HexesSplitIntoPositiveTets) {
   vdbcore::Mesh hex;
-  hex.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  hex.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   hex.hexes = {{0, 1, 2, 3, 4, 5, 6, 7}};
   const auto tets = vdbcore::splitIntoTets(hex);
   ASSERT_EQ(tets.size(), 6u);

@@ -40,7 +40,8 @@ TEST(Snap, JitteredPlanesSnapBackToTheExactIntegers) {
     std::mt19937 rng(42);
     for (std::size_t v = 0; v < jittered.polycubePoints.size(); ++v)
       for (int a = 0; a < 3; ++a)
-        if (axes[v][a]) jittered.polycubePoints[v][a] += (double(rng() % 2001) / 1000.0 - 1.0) * 2e-4;
+        if (axes[v][a])
+          jittered.polycubePoints[v][a] += (double(rng() % 2001) / 1000.0 - 1.0) * 2e-4;
     SnapOptions options;
     options.scale = 1;
     const auto s = vdbcore::snapPolycube(jittered, options);
@@ -150,8 +151,8 @@ TEST(Snap, RotatedPolycubeIsNotAxisAligned) {
   }
   SnapOptions loose;
   loose.alignTolerance = 0.2;
-  EXPECT_NO_THROW(vdbcore::snapPolycube(
-      vdbcore::loadPair(cube, testData("pairs/tilted_polycube.obj")), loose));
+  EXPECT_NO_THROW(
+      vdbcore::snapPolycube(vdbcore::loadPair(cube, testData("pairs/tilted_polycube.obj")), loose));
 }
 
 TEST(Snap, BadOptionsAreRefused) {

@@ -3,7 +3,6 @@
 // the function that runs it (exit code 0 done, 1 input or processing error).
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 
 namespace polyfab::cli {

@@ -2,12 +2,12 @@
 #include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/output.h>
 #include <polyfab/mapping/pieces.h>
+#include <polyfab/mapping/render.h>
 #include <polyfab/sweep/decomposition.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
 #include <polyfab/vdbcore/lattice.h>
 #include <polyfab/vdbcore/output_folder.h>
-
 #include <tbb/global_control.h>
 
 #include <cstdio>
@@ -37,6 +37,7 @@ struct DecomposeArgs {
   std::string interfaces = "smooth";
   std::string format = "obj";
   double explode = 0.3;
+  bool preview = false;
 };
 
 nlohmann::ordered_json ivec(const Eigen::Vector3i& v) { return {v[0], v[1], v[2]}; }
@@ -70,14 +71,20 @@ void writeCuboids(const std::filesystem::path& path, const vdbcore::SnappedPolyc
 int runDecompose(const DecomposeArgs& args) {
   args.pair.check();
   if (args.until != "lattice" && args.until != "cuboids" && args.until != "pieces")
-    throw InputError("", 0, "unknown --until '" + args.until + "'", "use lattice, cuboids or pieces");
+    throw InputError("", 0, "unknown --until '" + args.until + "'",
+                     "use lattice, cuboids or pieces");
+  if (args.preview && (args.outDir.empty() || args.until == "lattice"))
+    throw InputError("", 0, "--preview needs an output folder and cuboids or pieces",
+                     "give -o OUTDIR and --until cuboids or pieces");
   if (args.until == "pieces" && args.outDir.empty())
-    throw InputError("", 0, "writing pieces needs an output folder", "give -o OUTDIR, or --until cuboids");
+    throw InputError("", 0, "writing pieces needs an output folder",
+                     "give -o OUTDIR, or --until cuboids");
   if (args.quadSize < 1) throw InputError("", 0, "--quad-size must be at least 1 lattice cell");
   if (!(args.explode >= 0) || args.explode > 100)
     throw InputError("", 0, "--explode must be between 0 and 100");
   if (args.interfaces != "smooth" && args.interfaces != "planar")
-    throw InputError("", 0, "unknown --interfaces '" + args.interfaces + "'", "use smooth or planar");
+    throw InputError("", 0, "unknown --interfaces '" + args.interfaces + "'",
+                     "use smooth or planar");
   const mapping::OutputFormat format = mapping::outputFormatFromString(args.format);
   if (args.threads < 0) throw InputError("", 0, "--threads must be positive");
   std::optional<tbb::global_control> threadLimit;
@@ -132,15 +139,15 @@ int runDecompose(const DecomposeArgs& args) {
     d = sweep::decompose(lattice, sweepOptions);
     timings["sweep"] = msSince(t);
     warnings.insert(warnings.end(), d.warnings.begin(), d.warnings.end());
-    report["counts"] = {{"pieces", d.cuboids.size()},
-                        {"surface", d.surfaceCount()},
-                        {"internal", d.internalCount()},
-                        {"cuboids", d.cuboids.size()},
-                        {"concave_edges", d.concaveEdgeCount},
-                        {"self_touching_edges", d.nonManifoldEdgeCount},
-                        {"cut_regions", d.cutRegions},
-                        {"cut_planes",
-                         {d.cutPlanes[0].size(), d.cutPlanes[1].size(), d.cutPlanes[2].size()}}};
+    report["counts"] = {
+        {"pieces", d.cuboids.size()},
+        {"surface", d.surfaceCount()},
+        {"internal", d.internalCount()},
+        {"cuboids", d.cuboids.size()},
+        {"concave_edges", d.concaveEdgeCount},
+        {"self_touching_edges", d.nonManifoldEdgeCount},
+        {"cut_regions", d.cutRegions},
+        {"cut_planes", {d.cutPlanes[0].size(), d.cutPlanes[1].size(), d.cutPlanes[2].size()}}};
     nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
     for (const auto& c : d.cuboids)
       pieces.push_back({{"id", c.id},
@@ -167,8 +174,8 @@ int runDecompose(const DecomposeArgs& args) {
     t = std::chrono::steady_clock::now();
     mapping::MappingOptions mapOptions;
     mapOptions.quadSize = args.quadSize;
-    mapOptions.interfaces =
-        args.interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
+    mapOptions.interfaces = args.interfaces == "planar" ? mapping::InterfaceMode::Planar
+                                                        : mapping::InterfaceMode::Smooth;
     mapOptions.progress = progress;
     const mapping::Pieces pieces = mapping::mapPieces(pair, snapped, lattice, d, {}, mapOptions);
     timings["mapping"] = msSince(t);
@@ -195,25 +202,26 @@ int runDecompose(const DecomposeArgs& args) {
                              {"max", {piece.bboxMax[0], piece.bboxMax[1], piece.bboxMax[2]}}};
       entry["volume"] = piece.volume;
       entry["faces"] = {{"skin", piece.skinFaces}, {"interface", piece.interfaceFaces}};
-      entry["check"] = {{"closed", check.closed}, {"manifold", check.manifold},
+      entry["check"] = {{"closed", check.closed},     {"manifold", check.manifold},
                         {"oriented", check.oriented}, {"outward", check.outward},
-                        {"euler", check.euler}, {"ball", check.isBall()},
+                        {"euler", check.euler},       {"ball", check.isBall()},
                         {"summary", check.describe()}};
       if (!check.isBall())
-        warnings.push_back(mapping::pieceName(piece.id) + " is not a closed ball: " +
-                           check.describe());
+        warnings.push_back(mapping::pieceName(piece.id) +
+                           " is not a closed ball: " + check.describe());
     }
     const double modelVolume = std::abs(pair.report.modelVolume);
-    report["totals"] = {{"pieces_volume", volume},
-                        {"model_volume", modelVolume},
-                        {"volume_error", modelVolume > 0 ? (volume - modelVolume) / modelVolume : 0.0},
-                        {"balls", balls},
-                        {"vertices", pieces.points.size()},
-                        {"skin_vertices", pieces.skinVertices},
-                        {"interface_vertices", pieces.interfaceVertices},
-                        {"mapping_fallbacks", pieces.fallbacks},
-                        {"skin_faces", skin},
-                        {"interface_faces", interface}};
+    report["totals"] = {
+        {"pieces_volume", volume},
+        {"model_volume", modelVolume},
+        {"volume_error", modelVolume > 0 ? (volume - modelVolume) / modelVolume : 0.0},
+        {"balls", balls},
+        {"vertices", pieces.points.size()},
+        {"skin_vertices", pieces.skinVertices},
+        {"interface_vertices", pieces.interfaceVertices},
+        {"mapping_fallbacks", pieces.fallbacks},
+        {"skin_faces", skin},
+        {"interface_faces", interface}};
     report["parameters"]["quad_size"] = args.quadSize;
     report["parameters"]["interfaces"] = args.interfaces;
     report["parameters"]["format"] = args.format;
@@ -232,6 +240,13 @@ int runDecompose(const DecomposeArgs& args) {
   for (auto& [k, v] : timings.items()) v = round3(v.get<double>());
   if (!args.noTimings) report["timings_ms"] = timings;
   if (out) writeJson(out->file("report.json").string(), report);
+  if (out && args.preview) {
+    // Rendered from the staging folder, so a failed render leaves no output either.
+    const auto image = mapping::renderDecomposition(
+        out->staging(),
+        args.until == "pieces" ? mapping::RenderView::Exploded : mapping::RenderView::Polycube, {});
+    mapping::writePng(out->file("preview.png"), image);
+  }
   if (!args.json.empty()) writeJson(args.json, report);
   if (out) out->commit();
 
@@ -241,7 +256,8 @@ int runDecompose(const DecomposeArgs& args) {
               << snapped.planes[1].size() << " z " << snapped.planes[2].size() << " | cut planes x "
               << d.cutPlanes[0].size() << " y " << d.cutPlanes[1].size() << " z "
               << d.cutPlanes[2].size() << " | resolution " << snapped.resolution << " |";
-    for (const auto& [k, v] : timings.items()) std::cout << " " << k << " " << v.get<double>() << " ms";
+    for (const auto& [k, v] : timings.items())
+      std::cout << " " << k << " " << v.get<double>() << " ms";
     std::cout << "\n";
   }
   if (!args.quiet)
@@ -262,22 +278,29 @@ Runner addDecomposeCommand(CLI::App& app) {
                  "the cross-section touching the edge; minimal: one plane per edge, fewest pieces")
       ->capture_default_str();
   app.add_option("--json", args->json, "Also write the report to this file");
-  app.add_option("--labels", args->labels, "Write the cuboid labels as an OpenVDB Int32 grid (.vdb)");
+  app.add_option("--labels", args->labels,
+                 "Write the cuboid labels as an OpenVDB Int32 grid (.vdb)");
   app.add_option("-j,--threads", args->threads, "Worker threads (default: all cores)");
-  app.add_flag("--stats", args->stats, "Print one Table-1 style line: pieces, surface, internal, "
-                                        "planes and stage times");
-  app.add_flag("--no-timings", args->noTimings, "Leave timings out of the report (byte-identical "
-                                                 "reports across runs)");
+  app.add_flag("--stats", args->stats,
+               "Print one Table-1 style line: pieces, surface, internal, "
+               "planes and stage times");
+  app.add_flag("--no-timings", args->noTimings,
+               "Leave timings out of the report (byte-identical "
+               "reports across runs)");
   app.add_option("-Q,--quad-size", args->quadSize,
                  "Boundary quads of at most Q lattice cells per side")
       ->capture_default_str();
   app.add_option("--interfaces", args->interfaces,
                  "smooth: volume map or harmonic extension; planar: flattened cut faces")
       ->capture_default_str();
-  app.add_option("-f,--format", args->format, "Per-piece files: obj, stl or ply")->capture_default_str();
-  app.add_option("--explode", args->explode, "Exploded view offset, relative to the distance from "
-                                             "the model centre")
+  app.add_option("-f,--format", args->format, "Per-piece files: obj, stl or ply")
       ->capture_default_str();
+  app.add_option("--explode", args->explode,
+                 "Exploded view offset, relative to the distance from "
+                 "the model centre")
+      ->capture_default_str();
+  app.add_flag("--preview", args->preview,
+               "Also render OUTDIR/preview.png (exploded pieces, or the cut polycube)");
   app.add_flag("-q,--quiet", args->quiet, "No progress bar, no warnings");
   return [args] { return runDecompose(*args); };
 }

@@ -26,6 +26,12 @@ std::string box(const nlohmann::ordered_json& b) {
   return s;
 }
 
+std::string g(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4g", v);
+  return s;
+}
+
 int runInfo(const InfoArgs& args) {
   args.pair.check();
   const auto pair = vdbcore::loadPair(args.pair.model, args.pair.polycube);
@@ -78,20 +84,27 @@ int runInfo(const InfoArgs& args) {
             << "model       " << box(report["model_bbox"]) << ", volume " << r.modelVolume << "\n"
             << "polycube    " << box(report["polycube_bbox"]) << ", volume " << r.polycubeVolume
             << "\n"
-            << "planes      " << snapped.charts << " charts -> x " << snapped.planesBefore[0] << " y "
-            << snapped.planesBefore[1] << " z " << snapped.planesBefore[2]
+            << "planes      " << snapped.charts << " charts -> x " << snapped.planesBefore[0]
+            << " y " << snapped.planesBefore[1] << " z " << snapped.planesBefore[2]
             << " chart planes -> snapped x " << snapped.planes[0].size() << " y "
             << snapped.planes[1].size() << " z " << snapped.planes[2].size() << "\n"
             << "lattice     resolution " << snapped.resolution << ", scale " << snapped.scale
             << (snapped.autoScale ? " (auto)" : "") << ", " << l["cells"][0] << "x" << l["cells"][1]
-            << "x" << l["cells"][2] << " cells, " << lattice.activeVoxelCount()
-            << " inside in " << lattice.leafCount() << " leaves + " << lattice.tileCount()
-            << " tiles\n"
-            << "deviation   " << snapped.maxDeviation << " ("
-            << l["max_deviation_relative"].get<double>() * 100 << "% of the longest side) at "
-            << "boundary triangle " << snapped.worstFace + 1 << "\n"
-            << "displaced   " << snapped.maxDisplacement / snapped.scale << " (" << snapped.maxDisplacement
-            << " cells) at vertex " << snapped.worstVertex + 1 << "\n"
+            << "x" << l["cells"][2] << " cells, " << lattice.activeVoxelCount() << " inside in "
+            << lattice.leafCount() << " leaves + " << lattice.tileCount() << " tiles\n"
+            << "deviation   "
+            << (snapped.worstFace < 0 ? std::string("none: every face on its plane")
+                                      : g(snapped.maxDeviation) + " (" +
+                                            g(l["max_deviation_relative"].get<double>() * 100) +
+                                            "% of the longest side) at boundary triangle " +
+                                            std::to_string(snapped.worstFace + 1))
+            << "\n"
+            << "displaced   "
+            << (snapped.worstVertex < 0 ? std::string("none: already on the lattice")
+                                        : g(snapped.maxDisplacement / snapped.scale) + " (" +
+                                              g(snapped.maxDisplacement) + " cells) at vertex " +
+                                              std::to_string(snapped.worstVertex + 1))
+            << "\n"
             << "concave     " << concave << " lattice edges, " << touching << " self-touching\n";
   for (const auto& w : warnings) std::cout << "warning     " << w << "\n";
   return 0;

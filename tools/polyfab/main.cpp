@@ -7,8 +7,9 @@
 #include "commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"polyfab: split a 3D model into pieces that are easier to fabricate, through its "
-               "polycube map"};
+  CLI::App app{
+      "polyfab: split a 3D model into pieces that are easier to fabricate, through its "
+      "polycube map"};
   app.set_version_flag("--version", std::string("polyfab ") + POLYFAB_VERSION);
   app.require_subcommand(1);
   std::map<CLI::App*, polyfab::cli::Runner> runners;

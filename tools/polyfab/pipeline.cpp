@@ -2,7 +2,6 @@
 
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -42,9 +41,7 @@ void PairArgs::check() const {
 }
 
 namespace {
-nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
-  return {v[0], v[1], v[2]};
-}
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 }  // namespace
 
 double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
@@ -105,7 +102,8 @@ vdbcore::Progress progressBar(bool quiet) {
   return [](double fraction, const char* stage) {
     const int width = 30;
     const int filled = int(std::lround(std::clamp(fraction, 0.0, 1.0) * width));
-    std::fprintf(stderr, "\r%-16s [%s%s] %3d%%", stage, std::string(std::size_t(filled), '#').c_str(),
+    std::fprintf(stderr, "\r%-16s [%s%s] %3d%%", stage,
+                 std::string(std::size_t(filled), '#').c_str(),
                  std::string(std::size_t(width - filled), ' ').c_str(), int(fraction * 100));
     if (fraction >= 1.0) std::fprintf(stderr, "\r%*s\r", 60, "");
     std::fflush(stderr);

@@ -28,7 +28,8 @@ void addPairArgs(CLI::App& app, PairArgs& args);
 
 /// JSON of the pair report and the snapping (bounding boxes, planes, deviation, displacement).
 nlohmann::ordered_json pairJson(const vdbcore::MeshPair& pair);
-nlohmann::ordered_json snapJson(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& snapped);
+nlohmann::ordered_json snapJson(const vdbcore::MeshPair& pair,
+                                const vdbcore::SnappedPolycube& snapped);
 
 /// Write JSON to a file atomically (2-space indent, trailing newline).
 void writeJson(const std::string& path, const nlohmann::ordered_json& json);
@@ -38,7 +39,8 @@ vdbcore::Progress progressBar(bool quiet);
 
 /// Milliseconds since @a start.
 inline double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 /// Round to 3 decimals for reports.

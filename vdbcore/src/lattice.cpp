@@ -1,12 +1,10 @@
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/lattice_grid.h>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_reduce.h>
-
 #include <sys/sysinfo.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -88,7 +86,8 @@ using Int3 = std::array<int, 3>;
 // of each lattice coordinate.
 class CellCounter {
  public:
-  CellCounter(const std::array<std::vector<int>, 3>& planes, const std::vector<std::uint8_t>& inside)
+  CellCounter(const std::array<std::vector<int>, 3>& planes,
+              const std::vector<std::uint8_t>& inside)
       : mPlanes(planes) {
     for (int a = 0; a < 3; ++a) mDims[a] = int(planes[a].size()) - 1;
     mSum.assign(std::size_t(mDims[0] + 1) * (mDims[1] + 1) * (mDims[2] + 1), 0);
@@ -158,7 +157,8 @@ class CellCounter {
 
 // Voxel mask of one 8^3 leaf: the leaf is split by the plane crossings into sub-boxes, each wholly
 // inside or outside; inside sub-boxes set their bits word by word (word x, bit y*8+z).
-void fillLeaf(const CellCounter& cells, const openvdb::Coord& origin, MaskTree::LeafNodeType& leaf) {
+void fillLeaf(const CellCounter& cells, const openvdb::Coord& origin,
+              MaskTree::LeafNodeType& leaf) {
   std::array<std::array<int, 9>, 3> cut;  // sub-range starts per axis, local coordinates
   std::array<std::array<int, 8>, 3> cellAt;
   std::array<int, 3> parts;
@@ -254,7 +254,8 @@ Lattice Lattice::fromCells(std::array<std::vector<int>, 3> planes, std::vector<s
   for (int a = 0; a < 3; ++a) {
     if (planes[a].size() < 2 || !std::is_sorted(planes[a].begin(), planes[a].end()) ||
         std::adjacent_find(planes[a].begin(), planes[a].end()) != planes[a].end())
-      throw InputError("", 0, "lattice planes must be at least two sorted distinct values per axis");
+      throw InputError("", 0,
+                       "lattice planes must be at least two sorted distinct values per axis");
   }
   lattice.mPlanes = std::move(planes);
   const Eigen::Vector3i d = lattice.cellDims();
@@ -265,7 +266,8 @@ Lattice Lattice::fromCells(std::array<std::vector<int>, 3> planes, std::vector<s
   lattice.mOffset = offset;
   lattice.mResolution = resolution;
 
-  lattice.mGrid->grid = openvdb::MaskGrid::create(buildInteriorTree(lattice.mPlanes, lattice.mInside));
+  lattice.mGrid->grid =
+      openvdb::MaskGrid::create(buildInteriorTree(lattice.mPlanes, lattice.mInside));
   lattice.mGrid->grid->setName("interior");
   lattice.mGrid->grid->setGridClass(openvdb::GRID_UNKNOWN);
   // Index space = lattice cells; world = polycube coordinates (lattice / scale + offset).
@@ -321,8 +323,8 @@ Lattice rasterize(const SnappedPolycube& polycube, const RasterOptions& options)
   std::size_t limit = options.memoryLimit;
   if (limit == 0) {
     struct sysinfo info {};
-    limit = sysinfo(&info) == 0 ? std::size_t(info.totalram) * info.mem_unit / 2
-                                : std::size_t(8) << 30;
+    limit =
+        sysinfo(&info) == 0 ? std::size_t(info.totalram) * info.mem_unit / 2 : std::size_t(8) << 30;
   }
   const std::size_t estimate = estimateGridBytes(polycube);
   if (estimate > limit)
@@ -363,14 +365,17 @@ Lattice rasterize(const SnappedPolycube& polycube, const RasterOptions& options)
       const int k = facePlaneIndex(polycube.trianglePlane[t]);
       const int contribution = sign > 0 ? -1 : +1;  // CCW seen from +z = normal +z = leaving
       Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-      int i0 = int(std::upper_bound(planes[0].begin(), planes[0].end(), lo.x()) - planes[0].begin()) - 1;
-      int j0 = int(std::upper_bound(planes[1].begin(), planes[1].end(), lo.y()) - planes[1].begin()) - 1;
+      int i0 =
+          int(std::upper_bound(planes[0].begin(), planes[0].end(), lo.x()) - planes[0].begin()) - 1;
+      int j0 =
+          int(std::upper_bound(planes[1].begin(), planes[1].end(), lo.y()) - planes[1].begin()) - 1;
       i0 = std::max(i0, 0);
       j0 = std::max(j0, 0);
       for (int i = i0; i < d[0] && planes[0][i] < hi.x(); ++i)
         for (int j = j0; j < d[1] && planes[1][j] < hi.y(); ++j)
           if (coversPoint(a, b, c, {sample(0, i), sample(1, j)}))
-            local.push_back({(std::size_t(k) * ny + std::size_t(j)) * nx + std::size_t(i), contribution});
+            local.push_back(
+                {(std::size_t(k) * ny + std::size_t(j)) * nx + std::size_t(i), contribution});
     }
     std::lock_guard<std::mutex> lock(deltaMutex);
     for (const auto& [index, value] : local) delta[index] += value;
@@ -383,11 +388,11 @@ Lattice rasterize(const SnappedPolycube& polycube, const RasterOptions& options)
       for (std::size_t k = 0; k < nz; ++k) {
         winding += delta[(k * ny + j) * nx + i];
         if (winding != 0 && winding != 1)
-          throw GeometryError("the polycube overlaps itself: winding number " +
-                              std::to_string(winding) + " at lattice cell column x=" +
-                              std::to_string(planes[0][i]) + " y=" + std::to_string(planes[1][j]) +
-                              " z=" + std::to_string(planes[2][k]) +
-                              " (repair the polycube so that it bounds a solid once)");
+          throw GeometryError(
+              "the polycube overlaps itself: winding number " + std::to_string(winding) +
+              " at lattice cell column x=" + std::to_string(planes[0][i]) +
+              " y=" + std::to_string(planes[1][j]) + " z=" + std::to_string(planes[2][k]) +
+              " (repair the polycube so that it bounds a solid once)");
         inside[(k * ny + j) * nx + i] = std::uint8_t(winding);
       }
       winding += delta[(nz * ny + j) * nx + i];

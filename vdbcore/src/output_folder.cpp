@@ -1,6 +1,5 @@
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/output_folder.h>
-
 #include <unistd.h>
 
 #include <algorithm>

@@ -74,7 +74,8 @@ struct EdgeKey {
 };
 struct EdgeHash {
   std::size_t operator()(const EdgeKey& k) const {
-    return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.a)) << 32) | std::uint32_t(k.b));
+    return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.a)) << 32) |
+                                      std::uint32_t(k.b));
   }
 };
 
@@ -182,10 +183,10 @@ std::vector<std::array<int, 3>> boundaryWithSigns(const Mesh& mesh, const std::v
     std::sort(k.begin(), k.end());
     int c = count[k];
     if (c > 2)
-      throw InputError("", 0,
-                       "volume face " + elementString(f) + " is shared by " + std::to_string(c) +
-                           " elements",
-                       "the volume mesh must be a manifold; repair the mesh");
+      throw InputError(
+          "", 0,
+          "volume face " + elementString(f) + " is shared by " + std::to_string(c) + " elements",
+          "the volume mesh must be a manifold; repair the mesh");
     if (c == 1) boundary.push_back(f);
   }
   return fanFaces(boundary);

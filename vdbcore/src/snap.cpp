@@ -269,12 +269,14 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
                      "the polycube is not axis-aligned: " + std::to_string(unaligned.count) +
                          " boundary triangles (" + num(unaligned.area / unaligned.totalArea * 100) +
                          "% of the surface) are more than 25 degrees off every axis, the largest "
-                         "is triangle " + std::to_string(unaligned.worst + 1),
+                         "is triangle " +
+                         std::to_string(unaligned.worst + 1),
                      "give a polycube whose faces are axis-aligned");
 
   // Axis alignment: every face vertex must lie near its chart's plane.
   // Sliver charts (narrower than the snap tolerance, or smaller than a square of 4 tolerances:
-  // the folds and needles along polycube edges in real data) define no plane; their vertices are placed by the real charts they touch.
+  // the folds and needles along polycube edges in real data) define no plane; their vertices are
+  // placed by the real charts they touch.
   const auto& P = pair.polycubePoints;
   const double noise = options.snapTolerance * longest;
   for (auto& c : charts)
@@ -308,9 +310,10 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   std::array<std::vector<Cluster>, 3> clusters;
   for (int a = 0; a < 3; ++a) {
     clusters[a] = clusterAxis(charts, a, options.snapTolerance * longest, chartCluster);
-    out.planesBefore[a] = std::size_t(std::count_if(charts.begin(), charts.end(), [a](const Chart& c) {
-      return c.axis == a && !c.triangles.empty();
-    }));
+    out.planesBefore[a] =
+        std::size_t(std::count_if(charts.begin(), charts.end(), [a](const Chart& c) {
+          return c.axis == a && !c.triangles.empty();
+        }));
     if (clusters[a].size() < 2)
       throw InputError(pair.polycubePath, 0,
                        std::string("the polycube has fewer than two planes along ") + kAxis[a],
@@ -360,14 +363,13 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
                                      " or more, or a --snap-tolerance above " +
                                      num((b.coordinate - a.coordinate) / longest) + " to merge them"
                                : "raise --snap-tolerance to merge them";
-    throw InputError(pair.polycubePath, 0,
-                     std::string("planes ") + kAxis[axis] + "=" + num(a.coordinate) + " and " +
-                         kAxis[axis] + "=" + num(b.coordinate) + " both land on lattice " +
-                         kAxis[axis] + "=" +
-                         std::to_string(latticeOf(a.coordinate, out.offset[axis], out.scale)) +
-                         " (a slab of zero thickness) at resolution " +
-                         std::to_string(out.resolution),
-                     fix);
+    throw InputError(
+        pair.polycubePath, 0,
+        std::string("planes ") + kAxis[axis] + "=" + num(a.coordinate) + " and " + kAxis[axis] +
+            "=" + num(b.coordinate) + " both land on lattice " + kAxis[axis] + "=" +
+            std::to_string(latticeOf(a.coordinate, out.offset[axis], out.scale)) +
+            " (a slab of zero thickness) at resolution " + std::to_string(out.resolution),
+        fix);
   }
   // Planes: clusters on distinct integers; same-facing clusters on one integer merge.
   std::array<std::vector<int>, 3> clusterPlane;
@@ -395,11 +397,12 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
       clusterPlane[a].push_back(int(out.planes[a].size()) - 1);
     }
   if (flattened > 0)
-    out.warnings.push_back(std::to_string(flattened) +
-                           " pairs of nearby parallel planes were merged (steps flattened, thin gaps "
-                           "closed) at resolution " +
-                           std::to_string(out.resolution) + " (the largest " + num(largestStep) +
-                           " polycube units); a higher --resolution keeps them");
+    out.warnings.push_back(
+        std::to_string(flattened) +
+        " pairs of nearby parallel planes were merged (steps flattened, thin gaps "
+        "closed) at resolution " +
+        std::to_string(out.resolution) + " (the largest " + num(largestStep) +
+        " polycube units); a higher --resolution keeps them");
   for (int a = 0; a < 3; ++a)
     if (out.planes[a].size() < 2)
       throw InputError(pair.polycubePath, 0,
