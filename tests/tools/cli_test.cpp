@@ -40,6 +40,18 @@ struct Example {
 
 json readJson(const fs::path& p) { return json::parse(readText(p)); }
 
+// Every pair in ../shared/data (model, polycube).
+const char* const kSharedPairs[][2] = {
+    {"cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh"},
+    {"cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"},
+    {"cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"},
+    {"cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"},
+    {"huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj"},
+    {"huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"},
+    {"huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"},
+    {"huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk"},
+};
+
 TEST(Cli, VersionHelpAndUsage) {
   auto r = runCli({"--version"});
   EXPECT_EQ(r.exitCode, 0);
@@ -76,18 +88,8 @@ TEST(Cli, InfoReportsThePair) {
 }
 
 TEST(Cli, InfoOnEverySharedPair) {
-  const char* pairs[][2] = {
-      {"cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh"},
-      {"cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"},
-      {"cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"},
-      {"cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"},
-      {"huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj"},
-      {"huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"},
-      {"huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"},
-      {"huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk"},
-  };
   int ran = 0;
-  for (const auto& p : pairs) {
+  for (const auto& p : kSharedPairs) {
     auto m = sharedData(p[0]), c = sharedData(p[1]);
     if (m.empty() || c.empty()) continue;
     ++ran;
@@ -291,19 +293,9 @@ TEST(Cli, CherchiCountsAtScaleOne) {
 // Every shared pair in every cut mode: closed balls whose volumes add up to the model's within 1%,
 // and an assembly and exploded view with one skin group per piece.
 TEST(Cli, EverySharedPairInEveryModeGivesClosedPiecesThatAddUp) {
-  const char* pairs[][2] = {
-      {"cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh"},
-      {"cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"},
-      {"cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"},
-      {"cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"},
-      {"huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj"},
-      {"huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"},
-      {"huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"},
-      {"huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk"},
-  };
   int ran = 0;
   TempDir out;
-  for (const auto& p : pairs) {
+  for (const auto& p : kSharedPairs) {
     auto m = sharedData(p[0]), c = sharedData(p[1]);
     if (m.empty() || c.empty()) continue;
     ++ran;
