@@ -14,6 +14,7 @@ namespace {
 
 using polyfab::mapping::checkPiece;
 using polyfab::mapping::FaceTag;
+using polyfab::mapping::PieceMesh;
 using polyfab::mapping::Pieces;
 using polyfab::mapping::detail::buildBoundaryQuads;
 using polyfab::mapping::detail::CellGrid;
@@ -26,6 +27,88 @@ CellGrid makeGrid(std::array<std::vector<int>, 3> planes) {
   g.piece.assign(std::size_t(g.dims.prod()), -1);
   g.inside.assign(std::size_t(g.dims.prod()), 0);
   return g;
+}
+
+// The brute-force twin of buildBoundaryQuads: every quad corner as a key, sort + unique for the
+// vertex ids, binary search per corner (the original implementation).
+void referenceQuads(const CellGrid& grid, int quadSize, Pieces& pieces) {
+  using Key = std::uint64_t;
+  std::array<std::vector<int>, 3> samples, planeSample;
+  for (int a = 0; a < 3; ++a) {
+    samples[a] = sampleCoordinates(grid.planes[a], quadSize);
+    for (int c : grid.planes[a])
+      planeSample[a].push_back(
+          int(std::lower_bound(samples[a].begin(), samples[a].end(), c) - samples[a].begin()));
+  }
+  const Key nx = samples[0].size(), ny = samples[1].size();
+  auto key = [&](const std::array<int, 3>& s) { return Key(s[0]) + nx * (Key(s[1]) + ny * s[2]); };
+  std::vector<std::vector<std::array<Key, 4>>> raw(pieces.pieces.size());
+  auto cellAt = [&](int a, int along, int cu, int cv, int& piece, bool& inside) {
+    piece = -1;
+    inside = false;
+    if (along < 0 || along >= grid.dims[a]) return;
+    std::array<int, 3> c{};
+    c[a] = along;
+    c[(a + 1) % 3] = cu;
+    c[(a + 2) % 3] = cv;
+    piece = grid.piece[grid.index(c[0], c[1], c[2])];
+    inside = grid.inside[grid.index(c[0], c[1], c[2])] != 0;
+  };
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    for (int p = 0; p <= grid.dims[a]; ++p)
+      for (int cv = 0; cv < grid.dims[v]; ++cv)
+        for (int cu = 0; cu < grid.dims[u]; ++cu) {
+          int lo, hi;
+          bool insideLo, insideHi;
+          cellAt(a, p - 1, cu, cv, lo, insideLo);
+          cellAt(a, p, cu, cv, hi, insideHi);
+          if (lo == hi) continue;
+          for (int sv = planeSample[v][cv]; sv < planeSample[v][cv + 1]; ++sv)
+            for (int su = planeSample[u][cu]; su < planeSample[u][cu + 1]; ++su) {
+              std::array<Key, 4> q;
+              const int cornerU[4] = {su, su + 1, su + 1, su},
+                        cornerV[4] = {sv, sv, sv + 1, sv + 1};
+              for (int k = 0; k < 4; ++k) {
+                std::array<int, 3> s{};
+                s[a] = planeSample[a][p];
+                s[u] = cornerU[k];
+                s[v] = cornerV[k];
+                q[k] = key(s);
+              }
+              if (lo >= 0) {
+                raw[lo].push_back(q);
+                pieces.pieces[lo].tags.push_back(insideHi ? FaceTag::Interface : FaceTag::Skin);
+                pieces.pieces[lo].neighbours.push_back(hi);
+              }
+              if (hi >= 0) {
+                raw[hi].push_back({q[0], q[3], q[2], q[1]});
+                pieces.pieces[hi].tags.push_back(insideLo ? FaceTag::Interface : FaceTag::Skin);
+                pieces.pieces[hi].neighbours.push_back(lo);
+              }
+            }
+        }
+  }
+  std::vector<Key> keys;
+  for (const auto& r : raw)
+    for (const auto& q : r) keys.insert(keys.end(), q.begin(), q.end());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  for (Key k : keys)
+    pieces.latticePoints.emplace_back(samples[0][k % nx], samples[1][(k / nx) % ny],
+                                      samples[2][k / nx / ny]);
+  pieces.onSkin.assign(keys.size(), 0);
+  for (std::size_t p = 0; p < raw.size(); ++p) {
+    PieceMesh& piece = pieces.pieces[p];
+    for (std::size_t f = 0; f < raw[p].size(); ++f) {
+      std::array<int, 4> q;
+      for (int k = 0; k < 4; ++k)
+        q[k] = int(std::lower_bound(keys.begin(), keys.end(), raw[p][f][k]) - keys.begin());
+      piece.quads.push_back(q);
+      if (piece.tags[f] == FaceTag::Skin)
+        for (int v : q) pieces.onSkin[v] = 1;
+    }
+  }
 }
 
 // Quad the grid and give every vertex its lattice position (identity map), with volumes.
@@ -180,11 +263,58 @@ TEST(Quadding, RandomGridsGiveClosedConformingPieces) {
     }
     EXPECT_NEAR(total, expected, 1e-9);
     expectConsistent(pieces, quadSize);
+    // The same quads, tags, neighbours and vertex numbering as the brute-force twin.
+    Pieces twin;
+    twin.pieces.resize(pieceCount);
+    referenceQuads(g, quadSize, twin);
+    EXPECT_EQ(pieces.latticePoints, twin.latticePoints);
+    EXPECT_EQ(pieces.onSkin, twin.onSkin);
+    for (int p = 0; p < pieceCount; ++p) {
+      EXPECT_EQ(pieces.pieces[p].quads, twin.pieces[p].quads);
+      EXPECT_EQ(pieces.pieces[p].tags, twin.pieces[p].tags);
+      EXPECT_EQ(pieces.pieces[p].neighbours, twin.pieces[p].neighbours);
+    }
     // Global vertices are distinct lattice points, sorted by (z, y, x).
     for (std::size_t i = 1; i < pieces.latticePoints.size(); ++i) {
       const auto& a = pieces.latticePoints[i - 1];
       const auto& b = pieces.latticePoints[i];
       EXPECT_TRUE(std::make_tuple(a.z(), a.y(), a.x()) < std::make_tuple(b.z(), b.y(), b.x()));
+    }
+  }
+}
+
+TEST(Quadding, MatchesTheBruteForceTwinOnRandomGrids) {
+  // Pieces of several (not necessarily adjacent) cells, inside cells in no piece, negative and
+  // uneven planes, quad sizes that do and do not divide the cells.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<std::vector<int>, 3> planes;
+    for (int a = 0; a < 3; ++a) {
+      int x = int(rng() % 7) - 3;
+      const int count = 1 + int(rng() % 6);
+      for (int i = 0; i < count; ++i) {
+        planes[a].push_back(x);
+        x += 1 + int(rng() % 6);
+      }
+    }
+    CellGrid g = makeGrid(planes);
+    const int pieceCount = 1 + int(rng() % 5);
+    for (std::size_t c = 0; c < g.piece.size(); ++c) {
+      g.inside[c] = rng() % 4 != 0;
+      if (g.inside[c] && rng() % 5 != 0) g.piece[c] = int(rng() % pieceCount);
+    }
+    const int quadSize = 1 + int(rng() % 5);
+    Pieces fast, twin;
+    fast.pieces.resize(pieceCount);
+    twin.pieces.resize(pieceCount);
+    buildBoundaryQuads(g, quadSize, fast);
+    referenceQuads(g, quadSize, twin);
+    ASSERT_EQ(fast.latticePoints, twin.latticePoints) << "trial " << trial;
+    ASSERT_EQ(fast.onSkin, twin.onSkin) << "trial " << trial;
+    for (int p = 0; p < pieceCount; ++p) {
+      ASSERT_EQ(fast.pieces[p].quads, twin.pieces[p].quads) << "trial " << trial;
+      ASSERT_EQ(fast.pieces[p].tags, twin.pieces[p].tags) << "trial " << trial;
+      ASSERT_EQ(fast.pieces[p].neighbours, twin.pieces[p].neighbours) << "trial " << trial;
     }
   }
 }
