@@ -17,30 +17,32 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Faces of one piece, flipped for a mirrored model, triangulated along the 0-2 diagonal if asked.
-void appendFaces(const PieceMesh& piece, bool mirrored, bool triangles,
-                 const std::vector<int>& remap, std::vector<std::vector<int>>& faces) {
+// Faces of one piece through @a remap, flipped for a mirrored model (STL writers split every
+// quad along its 0-2 diagonal).
+void appendFaces(const PieceMesh& piece, bool mirrored, const std::vector<int>& remap,
+                 std::vector<std::array<int, 4>>& faces) {
   for (const auto& q : piece.quads) {
-    std::array<int, 4> f{remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]};
-    if (mirrored) f = {f[0], f[3], f[2], f[1]};
-    if (triangles) {
-      faces.push_back({f[0], f[1], f[2]});
-      faces.push_back({f[0], f[2], f[3]});
-    } else {
-      faces.push_back({f[0], f[1], f[2], f[3]});
-    }
+    const std::array<int, 4> f{remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]};
+    faces.push_back(mirrored ? std::array<int, 4>{f[0], f[3], f[2], f[1]} : f);
   }
 }
 
-// The piece's own vertices, compacted (in global id order), optionally translated.
-// remap[global id] = base + local id for the piece's vertices (other entries are left alone).
-std::vector<Vector3d> compactPoints(const Pieces& pieces, const PieceMesh& piece, int base,
-                                    std::vector<int>& remap, const Vector3d& shift) {
+// The piece's own vertices in global id order (each once): stamp[v] == stamp marks seen ones.
+std::vector<int> pieceVertices(const PieceMesh& piece, std::vector<int>& seen, int stamp) {
   std::vector<int> ids;
-  ids.reserve(4 * piece.quads.size());
-  for (const auto& q : piece.quads) ids.insert(ids.end(), q.begin(), q.end());
+  for (const auto& q : piece.quads)
+    for (int v : q)
+      if (seen[v] != stamp) {
+        seen[v] = stamp;
+        ids.push_back(v);
+      }
   std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+// The points of @a ids, optionally translated; remap[ids[i]] = base + i.
+std::vector<Vector3d> compactPoints(const Pieces& pieces, const std::vector<int>& ids, int base,
+                                    std::vector<int>& remap, const Vector3d& shift) {
   std::vector<Vector3d> points(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     remap[ids[i]] = base + int(i);
@@ -126,58 +128,74 @@ std::vector<std::string> writePieces(const fs::path& outdir, const Pieces& piece
     if (options.progress && !options.progress(double(written) / double(totalFiles), name.c_str()))
       throw Cancelled();
   };
-  std::vector<int> remap(pieces.points.size(), -1);
+  std::vector<int> remap(pieces.points.size(), -1), seen(pieces.points.size(), -1);
+  std::vector<std::vector<int>> vertices(pieces.pieces.size());
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
+    vertices[p] = pieceVertices(pieces.pieces[p], seen, int(p));
+  std::vector<std::array<int, 4>> faces;
   if (options.perPiece) {
-    for (const auto& piece : pieces.pieces) {
-      std::vector<Vector3d> pts = compactPoints(pieces, piece, 0, remap, Vector3d::Zero());
-      std::vector<std::vector<int>> faces;
-      appendFaces(piece, pieces.mirrored, options.format == OutputFormat::Stl, remap, faces);
+    for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+      const PieceMesh& piece = pieces.pieces[p];
+      std::vector<Vector3d> pts = compactPoints(pieces, vertices[p], 0, remap, Vector3d::Zero());
+      faces.clear();
+      appendFaces(piece, pieces.mirrored, remap, faces);
       const std::string name = pieceFileName(piece.id, options.format);
       vdbcore::WriteOptions wo;
       wo.comment = "polyfab piece " + std::to_string(piece.id);
-      vdbcore::writeMesh(folder.file(name), pts, faces, wo);
+      vdbcore::writeQuadMesh(folder.file(name), pts, faces, wo);
       done(name);
     }
   }
   // pieces.obj: every piece over the shared vertices; exploded.obj: per piece copies moved out.
   const double inf = std::numeric_limits<double>::infinity();
   Vector3d lo = Vector3d::Constant(inf), hi = Vector3d::Constant(-inf);
-  for (const auto& piece : pieces.pieces)
+  std::size_t totalFaces = 0, totalVertices = 0;
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+    const PieceMesh& piece = pieces.pieces[p];
+    totalFaces += piece.quads.size();
+    totalVertices += vertices[p].size();
     if (!piece.quads.empty()) {
       lo = lo.cwiseMin(piece.bboxMin);
       hi = hi.cwiseMax(piece.bboxMax);
     }
+  }
   const Vector3d centre = lo.allFinite() ? boxCentre(lo, hi) : Vector3d::Zero();
   std::vector<int> identity(pieces.points.size());
   for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = int(i);
-  std::vector<std::vector<int>> allFaces, explodedFaces;
+  std::vector<std::array<int, 4>> allFaces, explodedFaces;
   std::vector<Vector3d> explodedPoints;
-  vdbcore::WriteOptions all, exploded;
+  allFaces.reserve(totalFaces);
+  explodedFaces.reserve(totalFaces);
+  explodedPoints.reserve(totalVertices);
+  vdbcore::WriteOptions all;
   all.comment = "polyfab pieces";
-  exploded.comment = "polyfab exploded view, factor " + std::to_string(options.explode);
+  all.faceGroups.reserve(totalFaces);
+  all.faceColors.reserve(totalFaces);
   for (const auto& piece : pieces.pieces) {
-    const std::string groupName = pieceName(piece.id);
-    const Eigen::Vector3f colour = pieceColor(piece.id);
-    const std::size_t before = allFaces.size();
-    appendFaces(piece, pieces.mirrored, false, identity, allFaces);
-    const Vector3d shift = options.explode * (boxCentre(piece.bboxMin, piece.bboxMax) - centre);
-    const std::vector<Vector3d> pts =
-        compactPoints(pieces, piece, int(explodedPoints.size()), remap, shift);
-    explodedPoints.insert(explodedPoints.end(), pts.begin(), pts.end());
-    appendFaces(piece, pieces.mirrored, false, remap, explodedFaces);
     // Skin faces in group piece_NNN, interface (cut) faces in piece_NNN_interface.
-    const std::string interfaceName = groupName + "_interface";
-    for (std::size_t f = before; f < allFaces.size(); ++f) {
-      const bool cut = piece.tags[f - before] == FaceTag::Interface;
-      all.groupNames.push_back(cut ? interfaceName : groupName);
+    const int group = int(all.groupNames.size());
+    all.groupNames.push_back(pieceName(piece.id));
+    all.groupNames.push_back(pieceName(piece.id) + "_interface");
+    const Eigen::Vector3f colour = pieceColor(piece.id);
+    appendFaces(piece, pieces.mirrored, identity, allFaces);
+    for (FaceTag tag : piece.tags) {
+      all.faceGroups.push_back(group + (tag == FaceTag::Interface ? 1 : 0));
       all.faceColors.push_back(colour);
-      exploded.groupNames.push_back(cut ? interfaceName : groupName);
-      exploded.faceColors.push_back(colour);
     }
   }
-  vdbcore::writeMesh(folder.file("pieces.obj"), pieces.points, allFaces, all);
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+    const PieceMesh& piece = pieces.pieces[p];
+    const Vector3d shift = options.explode * (boxCentre(piece.bboxMin, piece.bboxMax) - centre);
+    const std::vector<Vector3d> pts =
+        compactPoints(pieces, vertices[p], int(explodedPoints.size()), remap, shift);
+    explodedPoints.insert(explodedPoints.end(), pts.begin(), pts.end());
+    appendFaces(piece, pieces.mirrored, remap, explodedFaces);
+  }
+  vdbcore::writeQuadMesh(folder.file("pieces.obj"), pieces.points, allFaces, all);
   done("pieces.obj");
-  vdbcore::writeMesh(folder.file("exploded.obj"), explodedPoints, explodedFaces, exploded);
+  vdbcore::WriteOptions exploded = std::move(all);
+  exploded.comment = "polyfab exploded view, factor " + std::to_string(options.explode);
+  vdbcore::writeQuadMesh(folder.file("exploded.obj"), explodedPoints, explodedFaces, exploded);
   done("exploded.obj");
   return folder.commit();
 }

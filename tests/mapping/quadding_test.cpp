@@ -29,6 +29,21 @@ CellGrid makeGrid(std::array<std::vector<int>, 3> planes) {
   return g;
 }
 
+// Per axis minCount + [0, counts) planes from around 0 (within spread), gaps 1..maxGap.
+std::array<std::vector<int>, 3> randomPlanes(std::mt19937& rng, int spread, int minCount,
+                                             int counts, int maxGap) {
+  std::array<std::vector<int>, 3> planes;
+  for (int a = 0; a < 3; ++a) {
+    int x = int(rng() % unsigned(spread)) - spread / 2;
+    const int count = minCount + int(rng() % unsigned(counts));
+    for (int i = 0; i < count; ++i) {
+      planes[a].push_back(x);
+      x += 1 + int(rng() % unsigned(maxGap));
+    }
+  }
+  return planes;
+}
+
 // The brute-force twin of buildBoundaryQuads: every quad corner as a key, sort + unique for the
 // vertex ids, binary search per corner (the original implementation).
 void referenceQuads(const CellGrid& grid, int quadSize, Pieces& pieces) {
@@ -228,15 +243,7 @@ TEST(Quadding, FacesBetweenCuboidsOfOnePieceAreDropped) {
 TEST(Quadding, RandomGridsGiveClosedConformingPieces) {
   std::mt19937 rng(17);
   for (int trial = 0; trial < 25; ++trial) {
-    std::array<std::vector<int>, 3> planes;
-    for (int a = 0; a < 3; ++a) {
-      int x = int(rng() % 3) - 1;
-      const int count = 2 + int(rng() % 4);
-      for (int i = 0; i < count; ++i) {
-        planes[a].push_back(x);
-        x += 1 + int(rng() % 4);
-      }
-    }
+    const auto planes = randomPlanes(rng, 3, 2, 4, 4);
     CellGrid g = makeGrid(planes);
     int pieceCount = 0;
     double expected = 0;
@@ -288,15 +295,7 @@ TEST(Quadding, MatchesTheBruteForceTwinOnRandomGrids) {
   // uneven planes, quad sizes that do and do not divide the cells.
   std::mt19937 rng(5);
   for (int trial = 0; trial < 200; ++trial) {
-    std::array<std::vector<int>, 3> planes;
-    for (int a = 0; a < 3; ++a) {
-      int x = int(rng() % 7) - 3;
-      const int count = 1 + int(rng() % 6);
-      for (int i = 0; i < count; ++i) {
-        planes[a].push_back(x);
-        x += 1 + int(rng() % 6);
-      }
-    }
+    const auto planes = randomPlanes(rng, 7, 1, 6, 6);
     CellGrid g = makeGrid(planes);
     const int pieceCount = 1 + int(rng() % 5);
     for (std::size_t c = 0; c < g.piece.size(); ++c) {

@@ -2,6 +2,7 @@
 #include <polyfab/vdbcore/io.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -647,7 +648,56 @@ TEST(Io, WriteMeshRefusesBadFacesAndOptions) {
   options.groupNames = {"only one"};
   EXPECT_THROW(writeMesh(dir / "a.obj", awkwardPoints(), kSurface, options), InputError);
   EXPECT_THROW(writeMesh(dir / "a.vtk", awkwardPoints(), kSurface), InputError);
+  options.groupNames = {"a", "b"};
+  options.faceGroups = {0, 1, 2};  // no group 2
+  EXPECT_THROW(writeMesh(dir / "a.obj", awkwardPoints(), kSurface, options), InputError);
+  options.faceGroups = {0, 1};  // one per face or none
+  EXPECT_THROW(writeMesh(dir / "a.obj", awkwardPoints(), kSurface, options), InputError);
   EXPECT_TRUE(filesIn(dir.path()).empty());
+}
+
+TEST(Io, QuadWriterAndGroupIndicesGiveTheSameBytesOverManyChunks) {
+  // Files of several MB (the writers stream in 1 MB chunks): writeQuadMesh with faceGroups must
+  // write exactly what writeMesh writes with a name per face, and read back exactly.
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 60000; ++i) points.emplace_back(i / 7.0, std::sqrt(double(i)), -i * 1e-3);
+  std::vector<std::array<int, 4>> quads;
+  Faces faces;
+  WriteOptions named, indexed;
+  indexed.groupNames = {"even", "odd side"};
+  for (int i = 0; i + 3 < int(points.size()); i += 2) {
+    quads.push_back({i, i + 1, i + 3, i + 2});
+    faces.push_back({i, i + 1, i + 3, i + 2});
+    const int group = (i / 10) % 2;
+    named.groupNames.push_back(indexed.groupNames[group]);
+    indexed.faceGroups.push_back(group);
+    const Eigen::Vector3f colour(float(group), 0.5f, 0.25f);
+    named.faceColors.push_back(colour);
+    indexed.faceColors.push_back(colour);
+  }
+  named.comment = indexed.comment = "many chunks";
+  TempDir dir;
+  for (const char* extension : {".obj", ".ply", ".stl"}) {
+    // Same file names (OBJ names its .mtl), different folders.
+    fs::create_directories(dir / "named");
+    fs::create_directories(dir / "indexed");
+    const fs::path a = dir / "named" / (std::string("out") + extension);
+    const fs::path b = dir / "indexed" / (std::string("out") + extension);
+    writeMesh(a, points, faces, named);
+    writeQuadMesh(b, points, quads, indexed);
+    const std::string bytes = readText(a);
+    EXPECT_GT(bytes.size(), std::size_t(3) << 19) << extension;
+    const std::string other = readText(b);
+    const auto differ = std::mismatch(bytes.begin(), bytes.end(), other.begin(), other.end());
+    EXPECT_TRUE(bytes == other) << extension << " differs at byte "
+                                << (differ.first - bytes.begin());
+    if (std::string(extension) != ".stl") {
+      const Mesh mesh = readMesh(b);
+      EXPECT_EQ(mesh.points, points) << extension;
+      EXPECT_EQ(mesh.faces, faces) << extension;
+    }
+  }
+  EXPECT_EQ(readText(dir / "named" / "out.mtl"), readText(dir / "indexed" / "out.mtl"));
 }
 
 // --- atomic writes ----------------------------------------------------------------------------

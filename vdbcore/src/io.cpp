@@ -953,11 +953,23 @@ Mesh readVtk(Scanner& s) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Writing: text built in memory, then written atomically.
+// Writing: text built in memory, or streamed to the file in chunks, written atomically.
 
-/// Appends numbers and text; doubles in their shortest exactly round-tripping form.
+/// Appends numbers and text; doubles in their shortest exactly round-tripping form. With a sink,
+/// spill() hands every full chunk to it, so large files never sit in memory whole.
 class TextOut {
  public:
+  TextOut() = default;
+  explicit TextOut(std::ostream& sink) : mSink(&sink) { mText.reserve(kChunk + 4096); }
+  /// Write the buffered text to the sink once it holds a chunk.
+  void spill() {
+    if (mSink && mText.size() >= kChunk) flush();
+  }
+  void flush() {
+    if (!mSink) return;
+    mSink->write(mText.data(), static_cast<std::streamsize>(mText.size()));
+    mText.clear();
+  }
   TextOut& operator<<(std::string_view text) {
     mText += text;
     return *this;
@@ -982,7 +994,9 @@ class TextOut {
     mText.append(buffer, result.ptr);
     return *this;
   }
+  static constexpr std::size_t kChunk = std::size_t(1) << 20;
   std::string mText;
+  std::ostream* mSink = nullptr;
 };
 
 template <class T>
@@ -1000,6 +1014,25 @@ void writeText(const fs::path& path, const std::string& text, bool binary) {
       path,
       [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); },
       binary);
+}
+
+// Write a file atomically through a TextOut that streams to it (the body calls spill()).
+template <class Body>
+void writeStreamed(const fs::path& path, bool binary, const Body& body) {
+  writeFileAtomically(
+      path,
+      [&](std::ostream& stream) {
+        TextOut out(stream);
+        body(out);
+        out.flush();
+      },
+      binary);
+}
+
+// Group name of face i: per face, or through WriteOptions::faceGroups.
+const std::string& faceGroupName(const WriteOptions& options, std::size_t i) {
+  return options.faceGroups.empty() ? options.groupNames[i]
+                                    : options.groupNames[std::size_t(options.faceGroups[i])];
 }
 
 void checkPoints(const fs::path& path, const std::vector<Eigen::Vector3d>& points) {
@@ -1021,8 +1054,9 @@ void checkElements(const fs::path& path, const std::vector<Element>& elements,
                              std::to_string(pointCount) + " points)");
 }
 
+template <class Faces>
 void checkSurface(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-                  const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
+                  const Faces& faces, const WriteOptions& options) {
   checkPoints(path, points);
   checkElements(path, faces, points.size(), "face");
   for (std::size_t i = 0; i < faces.size(); ++i)
@@ -1037,7 +1071,19 @@ void checkSurface(const fs::path& path, const std::vector<Eigen::Vector3d>& poin
           std::to_string(size) + " " + what + " for " + std::to_string(faces.size()) + " faces",
           "give one per face or none");
   };
-  checkSize(options.groupNames.size(), "group names");
+  if (options.faceGroups.empty()) {
+    checkSize(options.groupNames.size(), "group names");
+  } else {
+    checkSize(options.faceGroups.size(), "face groups");
+    for (std::size_t i = 0; i < options.faceGroups.size(); ++i)
+      if (options.faceGroups[i] < 0 ||
+          static_cast<std::size_t>(options.faceGroups[i]) >= options.groupNames.size())
+        throw InputError(path.string(), 0,
+                         "face " + std::to_string(i) + " is in group " +
+                             std::to_string(options.faceGroups[i]) + " of " +
+                             std::to_string(options.groupNames.size()),
+                         "give every face a group index into groupNames");
+  }
   checkSize(options.faceColors.size(), "face colours");
 }
 
@@ -1057,18 +1103,22 @@ std::string groupName(const std::string& name) {
   return clean;
 }
 
-void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-              const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
-  TextOut out;
-  commentLines(out, options.comment, "# ");
+template <class Faces>
+void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points, const Faces& faces,
+              const WriteOptions& options) {
   // One material per distinct colour, numbered in order of first use.
   std::vector<int> material(options.faceColors.size());
+  std::string mtllib;
   if (!options.faceColors.empty()) {
     std::map<std::tuple<float, float, float>, int> ids;
     TextOut mtl;
     mtl << "# materials of " << path.filename().string() << '\n';
     for (std::size_t i = 0; i < material.size(); ++i) {
       const Eigen::Vector3f& c = options.faceColors[i];
+      if (i > 0 && c == options.faceColors[i - 1]) {  // runs of one colour: no lookup
+        material[i] = material[i - 1];
+        continue;
+      }
       const auto [it, added] =
           ids.emplace(std::make_tuple(c[0], c[1], c[2]), static_cast<int>(ids.size()));
       if (added)
@@ -1079,81 +1129,97 @@ void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
     fs::path mtlPath = path;
     mtlPath.replace_extension(".mtl");
     writeText(mtlPath, mtl.str(), false);
-    out << "mtllib " << mtlPath.filename().string() << '\n';
+    mtllib = mtlPath.filename().string();
   }
-  for (const auto& p : points) (out << "v ").point(p) << '\n';
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    if (!options.groupNames.empty() &&
-        (i == 0 || options.groupNames[i] != options.groupNames[i - 1]))
-      out << "g " << groupName(options.groupNames[i]) << '\n';
-    if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
-      out << "usemtl color" << material[i] << '\n';
-    out << 'f';
-    for (int v : faces[i]) out << ' ' << v + 1;
-    out << '\n';
-  }
-  writeText(path, out.str(), false);
+  const bool groups = !options.groupNames.empty();
+  writeStreamed(path, false, [&](TextOut& out) {
+    commentLines(out, options.comment, "# ");
+    if (!mtllib.empty()) out << "mtllib " << mtllib << '\n';
+    for (const auto& p : points) {
+      (out << "v ").point(p) << '\n';
+      out.spill();
+    }
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      if (groups && (i == 0 || faceGroupName(options, i) != faceGroupName(options, i - 1)))
+        out << "g " << groupName(faceGroupName(options, i)) << '\n';
+      if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
+        out << "usemtl color" << material[i] << '\n';
+      out << 'f';
+      for (int v : faces[i]) out << ' ' << v + 1;
+      out << '\n';
+      out.spill();
+    }
+  });
 }
 
 std::uint8_t colorByte(float c) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
 }
 
-void writePly(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-              const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
+template <class Faces>
+void writePly(const fs::path& path, const std::vector<Eigen::Vector3d>& points, const Faces& faces,
+              const WriteOptions& options) {
   std::size_t largest = 0;
   for (const auto& f : faces) largest = std::max(largest, f.size());
   const bool wideCounts = largest > 255;
-  TextOut header;
-  header << "ply\nformat binary_little_endian 1.0\n";
-  commentLines(header, options.comment, "comment ");
-  header << "element vertex " << points.size()
-         << "\nproperty double x\nproperty double y\nproperty double z\n"
-         << "element face " << faces.size() << "\nproperty list " << (wideCounts ? "uint" : "uchar")
-         << " int vertex_indices\n";
   const bool colors = !options.faceColors.empty();
-  if (colors) header << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  header << "end_header\n";
-  std::string& out = header.str();
-  for (const auto& p : points)
-    for (int axis = 0; axis < 3; ++axis) appendLittleEndian(out, p[axis]);
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    if (wideCounts)
-      appendLittleEndian(out, static_cast<std::uint32_t>(faces[i].size()));
-    else
-      appendLittleEndian(out, static_cast<std::uint8_t>(faces[i].size()));
-    for (int v : faces[i]) appendLittleEndian(out, static_cast<std::int32_t>(v));
-    if (colors)
-      for (int c = 0; c < 3; ++c) appendLittleEndian(out, colorByte(options.faceColors[i][c]));
-  }
-  writeText(path, out, true);
+  writeStreamed(path, true, [&](TextOut& header) {
+    header << "ply\nformat binary_little_endian 1.0\n";
+    commentLines(header, options.comment, "comment ");
+    header << "element vertex " << points.size()
+           << "\nproperty double x\nproperty double y\nproperty double z\n"
+           << "element face " << faces.size() << "\nproperty list "
+           << (wideCounts ? "uint" : "uchar") << " int vertex_indices\n";
+    if (colors) header << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    header << "end_header\n";
+    std::string& out = header.str();
+    for (const auto& p : points) {
+      for (int axis = 0; axis < 3; ++axis) appendLittleEndian(out, p[axis]);
+      header.spill();
+    }
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      if (wideCounts)
+        appendLittleEndian(out, static_cast<std::uint32_t>(faces[i].size()));
+      else
+        appendLittleEndian(out, static_cast<std::uint8_t>(faces[i].size()));
+      for (int v : faces[i]) appendLittleEndian(out, static_cast<std::int32_t>(v));
+      if (colors)
+        for (int c = 0; c < 3; ++c) appendLittleEndian(out, colorByte(options.faceColors[i][c]));
+      header.spill();
+    }
+  });
 }
 
-void writeStl(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-              const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
-  std::string out = "polyfab binary STL";
-  if (!options.comment.empty()) out += ": " + options.comment;
-  out.resize(80, '\0');
+template <class Faces>
+void writeStl(const fs::path& path, const std::vector<Eigen::Vector3d>& points, const Faces& faces,
+              const WriteOptions& options) {
   std::size_t triangles = 0;
   for (const auto& f : faces) triangles += f.size() - 2;
   if (triangles > UINT32_MAX)
     throw InputError(path.string(), 0, "too many triangles for binary STL");
-  appendLittleEndian(out, static_cast<std::uint32_t>(triangles));
-  const auto appendVector = [&](const Eigen::Vector3d& v) {
-    for (int axis = 0; axis < 3; ++axis) appendLittleEndian(out, static_cast<float>(v[axis]));
-  };
-  for (const auto& f : faces)
-    for (std::size_t k = 1; k + 1 < f.size(); ++k) {
-      const Eigen::Vector3d &a = points[f[0]], &b = points[f[k]], &c = points[f[k + 1]];
-      const Eigen::Vector3d normal = (b - a).cross(c - a);
-      const double length = normal.norm();
-      appendVector(length > 0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::Zero());
-      appendVector(a);
-      appendVector(b);
-      appendVector(c);
-      appendLittleEndian(out, std::uint16_t{0});
+  writeStreamed(path, true, [&](TextOut& text) {
+    std::string& out = text.str();
+    out = "polyfab binary STL";
+    if (!options.comment.empty()) out += ": " + options.comment;
+    out.resize(80, '\0');
+    appendLittleEndian(out, static_cast<std::uint32_t>(triangles));
+    const auto appendVector = [&](const Eigen::Vector3d& v) {
+      for (int axis = 0; axis < 3; ++axis) appendLittleEndian(out, static_cast<float>(v[axis]));
+    };
+    for (const auto& f : faces) {
+      for (std::size_t k = 1; k + 1 < f.size(); ++k) {
+        const Eigen::Vector3d &a = points[f[0]], &b = points[f[k]], &c = points[f[k + 1]];
+        const Eigen::Vector3d normal = (b - a).cross(c - a);
+        const double length = normal.norm();
+        appendVector(length > 0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::Zero());
+        appendVector(a);
+        appendVector(b);
+        appendVector(c);
+        appendLittleEndian(out, std::uint16_t{0});
+      }
+      text.spill();
     }
-  writeText(path, out, true);
+  });
 }
 
 std::string volumeWriteFix() {
@@ -1262,8 +1328,11 @@ Mesh readMesh(const fs::path& path) {
   return mesh;
 }
 
-void writeMesh(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-               const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
+namespace {
+
+template <class Faces>
+void writeSurface(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
+                  const Faces& faces, const WriteOptions& options) {
   const MeshFormat format = formatFromPath(path);
   checkSurface(path, points, faces, options);
   switch (format) {
@@ -1281,6 +1350,18 @@ void writeMesh(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
                        "writeMesh cannot write '" + path.extension().string() + "'",
                        "writeMesh writes .obj, .ply and .stl");
   }
+}
+
+}  // namespace
+
+void writeMesh(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
+               const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
+  writeSurface(path, points, faces, options);
+}
+
+void writeQuadMesh(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
+                   const std::vector<std::array<int, 4>>& quads, const WriteOptions& options) {
+  writeSurface(path, points, quads, options);
 }
 
 void writeVolumeMesh(const fs::path& path, const Mesh& mesh) {

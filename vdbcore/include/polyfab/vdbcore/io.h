@@ -4,6 +4,7 @@
 
 #include <polyfab/vdbcore/mesh.h>
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <ostream>
@@ -26,7 +27,10 @@ Mesh readMesh(const std::filesystem::path& path);
 /// @brief Optional per-face data for writers.
 struct WriteOptions {
   /// Group name per face (OBJ `g`); empty = no groups. Consecutive equal names form one group.
+  /// With @c faceGroups, the table of names instead.
   std::vector<std::string> groupNames;
+  /// Optional: group of each face as an index into @c groupNames (compact for many faces).
+  std::vector<int> faceGroups;
   /// Colour per face (RGB in [0,1]); OBJ writes them via an accompanying `usemtl` + .mtl file,
   /// PLY as face properties. Empty = no colour.
   std::vector<Eigen::Vector3f> faceColors;
@@ -39,6 +43,12 @@ struct WriteOptions {
 ///        temporary file beside @a path that is renamed over it only when complete.
 void writeMesh(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
                const std::vector<std::vector<int>>& faces, const WriteOptions& options = {});
+
+/// @brief writeMesh() for quads (STL splits each along its 0-2 diagonal), without a heap
+///        allocation per face; the same bytes as writeMesh() with the same faces.
+/// @throw as writeMesh().
+void writeQuadMesh(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
+                   const std::vector<std::array<int, 4>>& quads, const WriteOptions& options = {});
 
 /// @brief Write a volume mesh (tets or hexes, plus its points) as legacy ASCII VTK (.vtk) or
 ///        MEDIT (.mesh), atomically. VTK gets the volume cells only; MEDIT also the boundary
