@@ -1,6 +1,7 @@
 #include <polyfab/mapping/output.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
+#include <polyfab/vdbcore/memory.h>
 #include <polyfab/vdbcore/output_folder.h>
 
 #include <algorithm>
@@ -164,13 +165,14 @@ std::vector<std::string> writePieces(const fs::path& outdir, const Pieces& piece
   for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = int(i);
   std::vector<std::array<int, 4>> allFaces, explodedFaces;
   std::vector<Vector3d> explodedPoints;
-  allFaces.reserve(totalFaces);
-  explodedFaces.reserve(totalFaces);
-  explodedPoints.reserve(totalVertices);
+  using vdbcore::detail::reserveLarge;
+  reserveLarge(allFaces, totalFaces);
+  reserveLarge(explodedFaces, totalFaces);
+  reserveLarge(explodedPoints, totalVertices);
   vdbcore::WriteOptions all;
   all.comment = "polyfab pieces";
-  all.faceGroups.reserve(totalFaces);
-  all.faceColors.reserve(totalFaces);
+  reserveLarge(all.faceGroups, totalFaces);
+  reserveLarge(all.faceColors, totalFaces);
   for (const auto& piece : pieces.pieces) {
     // Skin faces in group piece_NNN, interface (cut) faces in piece_NNN_interface.
     const int group = int(all.groupNames.size());

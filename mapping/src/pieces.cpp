@@ -2,10 +2,13 @@
 #include <polyfab/mapping/locate.h>
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/vdbcore/error.h>
+#include <polyfab/vdbcore/memory.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <string>
 
@@ -49,6 +52,23 @@ std::vector<Vector3d> affineGuess(const Pieces& pieces) {
   return guess;
 }
 
+// Locate every vertex of @a ids in parallel with @a place(i, id), which returns false when it
+// cannot; throws through @a fail(id) for the first such vertex in id order (thread-independent).
+template <typename Place, typename Fail>
+void placeAll(const std::vector<int>& ids, const Place& place, const Fail& fail) {
+  std::atomic<std::size_t> firstFailure{ids.size()};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        if (!place(ids[i])) {
+                          std::size_t seen = firstFailure.load();
+                          while (i < seen && !firstFailure.compare_exchange_weak(seen, i)) {
+                          }
+                        }
+                    });
+  if (firstFailure.load() < ids.size()) fail(ids[firstFailure.load()]);
+}
+
 void placeSkinVertices(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                        const std::vector<int>& ids, Pieces& pieces) {
   if (ids.empty()) return;
@@ -56,44 +76,46 @@ void placeSkinVertices(const vdbcore::MeshPair& pair, const vdbcore::SnappedPoly
     throw GeometryError(
         "mapping: the snapped polycube has no triangles to locate skin vertices on");
   SurfaceLocator locator(polycube.points, polycube.triangles);
-  std::vector<Vector3d> query(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    query[i] = pieces.latticePoints[ids[i]].cast<double>();
-  const std::vector<SurfaceHit> hits = locator.locate(query, 1e-2);
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const SurfaceHit& h = hits[i];
-    if (h.triangle < 0)
-      throw GeometryError("mapping: skin vertex at lattice point (" +
-                          std::to_string(pieces.latticePoints[ids[i]].x()) + ", " +
-                          std::to_string(pieces.latticePoints[ids[i]].y()) + ", " +
-                          std::to_string(pieces.latticePoints[ids[i]].z()) +
-                          ") has no polycube triangle near it");
-    const auto& t = polycube.triangles[h.triangle];
-    pieces.points[ids[i]] = h.barycentric[0] * pair.modelPoints[t[0]] +
+  placeAll(
+      ids,
+      [&](int id) {
+        const SurfaceHit h = locator.locate(pieces.latticePoints[id].cast<double>(), 1e-2);
+        if (h.triangle < 0) return false;
+        const auto& t = polycube.triangles[h.triangle];
+        pieces.points[id] = h.barycentric[0] * pair.modelPoints[t[0]] +
                             h.barycentric[1] * pair.modelPoints[t[1]] +
                             h.barycentric[2] * pair.modelPoints[t[2]];
-  }
+        return true;
+      },
+      [&](int id) {
+        const Eigen::Vector3i& l = pieces.latticePoints[id];
+        throw GeometryError("mapping: skin vertex at lattice point (" + std::to_string(l.x()) +
+                            ", " + std::to_string(l.y()) + ", " + std::to_string(l.z()) +
+                            ") has no polycube triangle near it");
+      });
 }
 
 void placeVolumeInterior(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                          const std::vector<int>& ids, Pieces& pieces) {
   if (ids.empty()) return;
   VolumeLocator locator(polycube.points, pair.tets);
-  std::vector<Vector3d> query(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    query[i] = pieces.latticePoints[ids[i]].cast<double>();
-  const std::vector<TetHit> hits = locator.locate(query);
-  std::size_t fallbacks = 0;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const TetHit& h = hits[i];
-    if (h.tet < 0) throw GeometryError("mapping: an interface vertex found no polycube tet");
-    if (!h.contained) ++fallbacks;
-    const auto& t = pair.tets[h.tet];
-    Vector3d p = Vector3d::Zero();
-    for (int k = 0; k < 4; ++k) p += h.barycentric[k] * pair.modelPoints[t[k]];
-    pieces.points[ids[i]] = p;
-  }
-  pieces.fallbacks += fallbacks;
+  std::atomic<std::size_t> fallbacks{0};
+  placeAll(
+      ids,
+      [&](int id) {
+        const TetHit h = locator.locate(pieces.latticePoints[id].cast<double>());
+        if (h.tet < 0) return false;
+        if (!h.contained) fallbacks.fetch_add(1, std::memory_order_relaxed);
+        const auto& t = pair.tets[h.tet];
+        Vector3d p = Vector3d::Zero();
+        for (int k = 0; k < 4; ++k) p += h.barycentric[k] * pair.modelPoints[t[k]];
+        pieces.points[id] = p;
+        return true;
+      },
+      [](int) -> void {
+        throw GeometryError("mapping: an interface vertex found no polycube tet");
+      });
+  pieces.fallbacks += fallbacks.load();
 }
 
 void placeHarmonicInterior(Pieces& pieces) {
@@ -227,9 +249,14 @@ Pieces mapPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& 
     std::sort(pieces.pieces[p].cuboids.begin(), pieces.pieces[p].cuboids.end());
   }
   detail::buildBoundaryQuads(grid, options.quadSize, pieces);
+  vdbcore::detail::reserveLarge(pieces.points, pieces.latticePoints.size());
   pieces.points.assign(pieces.latticePoints.size(), Vector3d::Zero());
 
+  const std::size_t skinCount =
+      std::size_t(std::count(pieces.onSkin.begin(), pieces.onSkin.end(), std::uint8_t(1)));
   std::vector<int> skin, interior;
+  vdbcore::detail::reserveLarge(skin, skinCount);
+  vdbcore::detail::reserveLarge(interior, pieces.onSkin.size() - skinCount);
   for (std::size_t i = 0; i < pieces.onSkin.size(); ++i)
     (pieces.onSkin[i] ? skin : interior).push_back(int(i));
   pieces.skinVertices = skin.size();

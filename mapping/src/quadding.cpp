@@ -9,6 +9,7 @@
 #include "quadding.h"
 
 #include <polyfab/vdbcore/error.h>
+#include <polyfab/vdbcore/memory.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -206,9 +207,14 @@ VertexTable numberVertices(const Grid& g, const CellGrid& grid, const std::vecto
 
   VertexTable table;
   table.ny = g.ny;
+  using vdbcore::detail::reserveLarge;
+  reserveLarge(table.rowStart, std::size_t(g.ny) * std::size_t(g.nz) + 1);
   table.rowStart.assign(std::size_t(g.ny) * std::size_t(g.nz) + 1, int(firstInterval[g.nz]));
+  reserveLarge(table.intervals, firstInterval[g.nz]);
   table.intervals.resize(firstInterval[g.nz]);
+  reserveLarge(pieces.latticePoints, total);
   pieces.latticePoints.resize(total);
+  reserveLarge(pieces.onSkin, total);
   pieces.onSkin.assign(total, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, g.nz), [&](const tbb::blocked_range<int>& range) {
     for (int s = range.begin(); s != range.end(); ++s) {
@@ -338,6 +344,9 @@ void buildBoundaryQuads(const CellGrid& grid, int quadSize, Pieces& pieces) {
   }
   tbb::parallel_for(0, pieceCount, [&](int p) {
     PieceMesh& piece = pieces.pieces[p];
+    vdbcore::detail::reserveLarge(piece.quads, count[p]);
+    vdbcore::detail::reserveLarge(piece.tags, count[p]);
+    vdbcore::detail::reserveLarge(piece.neighbours, count[p]);
     piece.quads.resize(count[p]);
     piece.tags.resize(count[p]);
     piece.neighbours.resize(count[p]);
