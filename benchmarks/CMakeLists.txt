@@ -30,3 +30,7 @@ foreach(src ${bench_sources})
     set_tests_properties(bench_smoke_${name} PROPERTIES TIMEOUT 120 LABELS bench)
   endif()
 endforeach()
+# The mapping benchmark measures Embree's bare closest-point loop beside mapPieces.
+if(TARGET bench_mapping)
+  target_link_libraries(bench_mapping PRIVATE embree)
+endif()

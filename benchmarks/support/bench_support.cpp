@@ -1,8 +1,10 @@
 #include "bench_support.h"
 
+#include <polyfab/vdbcore/examples.h>
 #include <synthetic.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -44,7 +46,12 @@ Input load(const std::string& name) {
   }
   const auto it = sharedPairs().find(name);
   if (it == sharedPairs().end()) {
-    in.missing = "unknown input " + name;
+    try {  // a synthetic example pair, volume (tets) like the cherchi2016 hex pairs
+      const vdbcore::ExamplePair ex = vdbcore::makeExample(name);
+      in.pair = vdbcore::makePair(ex.modelVolume, ex.polycubeVolume);
+    } catch (const std::exception& e) {
+      in.missing = "unknown input " + name + ": " + e.what();
+    }
     return in;
   }
   const fs::path model = dataRoot() / it->second.model, polycube = dataRoot() / it->second.polycube;
@@ -66,6 +73,14 @@ struct Registered {
   std::string stage, impl;
   bool isBaseline;
   StageBody body;
+  std::vector<std::string> inputs;  ///< empty: inputNames()
+  std::vector<int> resolutions;     ///< empty: resolutions()
+  bool covers(const std::string& name, int r) const {
+    const auto& ins = inputs.empty() ? inputNames() : inputs;
+    const auto& rs = resolutions.empty() ? polyfab::bench::resolutions() : resolutions;
+    return std::find(ins.begin(), ins.end(), name) != ins.end() &&
+           std::find(rs.begin(), rs.end(), r) != rs.end();
+  }
 };
 
 std::vector<Registered>& registry() {
@@ -111,6 +126,9 @@ void runStage(benchmark::State& state, const Registered& r, const std::string& n
   state.counters["maxrss_delta"] = double(peakRssBytes() - rssBefore);
   state.counters["planes"] = counters.planes;
   state.counters["pieces"] = counters.pieces;
+  if (counters.queries > 0)
+    state.counters["queries_per_s"] = total > 0 ? counters.queries * double(runs) / total : 0;
+  for (const auto& [name, value] : counters.extra) state.counters[name] = value;
 }
 
 }  // namespace
@@ -179,21 +197,33 @@ std::uint64_t peakRssBytes() {
 }
 
 void registerStage(const std::string& stage, const std::string& impl, bool isBaseline,
-                   StageBody body) {
-  registry().push_back({stage, impl, isBaseline, std::move(body)});
+                   StageBody body, std::vector<std::string> inputs, std::vector<int> resolutions) {
+  registry().push_back(
+      {stage, impl, isBaseline, std::move(body), std::move(inputs), std::move(resolutions)});
 }
 
 void registerAll() {
-  for (const std::string& name : inputNames())
-    for (int resolution : resolutions())
+  // Every (input, R) any stage asks for, in input order then increasing R.
+  std::vector<std::string> names = inputNames();
+  std::vector<int> rs = resolutions();
+  for (const Registered& r : registry()) {
+    for (const std::string& name : r.inputs)
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    rs.insert(rs.end(), r.resolutions.begin(), r.resolutions.end());
+  }
+  std::sort(rs.begin(), rs.end());
+  rs.erase(std::unique(rs.begin(), rs.end()), rs.end());
+  for (const std::string& name : names)
+    for (int resolution : rs)
       for (const Registered& r : registry())
-        benchmark::RegisterBenchmark(
-            (r.stage + "/" + r.impl + "/" + name + "/" + std::to_string(resolution)).c_str(),
-            [&r, name, resolution](benchmark::State& state) {
-              runStage(state, r, name, resolution);
-            })
-            ->UseManualTime()
-            ->Unit(benchmark::kMillisecond);
+        if (r.covers(name, resolution))
+          benchmark::RegisterBenchmark(
+              (r.stage + "/" + r.impl + "/" + name + "/" + std::to_string(resolution)).c_str(),
+              [&r, name, resolution](benchmark::State& state) {
+                runStage(state, r, name, resolution);
+              })
+              ->UseManualTime()
+              ->Unit(benchmark::kMillisecond);
 }
 
 int runMain(int argc, char** argv) {

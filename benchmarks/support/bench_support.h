@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,7 +31,8 @@ struct Input {
 
 /// "bunny", "hand", "asm_out", "asm_in" (cherchi2016) and "boxes" (synthetic, always there).
 const std::vector<std::string>& inputNames();
-/// The input called @a name, read or built on first use and kept for the process.
+/// The input called @a name, read or built on first use and kept for the process. Besides
+/// inputNames(), the examples of vdbcore/examples.h ("random:7", "stairs", ...) as volume pairs.
 const Input& input(const std::string& name);
 
 /// Lattice resolutions benchmarked: 64, 128, ..., 4096.
@@ -75,6 +77,10 @@ struct Counters {
   double bytes = 0;   ///< memory of the stage's data structures
   double planes = 0;  ///< distinct cut planes
   double pieces = 0;  ///< cuboids
+  /// Point queries answered; when set, the benchmark reports queries_per_s.
+  double queries = 0;
+  /// Further counters reported as they are (e.g. "vertices").
+  std::map<std::string, double> extra;
 };
 
 /// The body of one benchmark: runs the stage once on @a input at @a resolution, returns the time
@@ -82,10 +88,12 @@ struct Counters {
 using StageBody =
     std::function<double(const std::string& input, int resolution, Counters& counters)>;
 
-/// Registers "<stage>/<impl>/<input>/<R>" for every input and resolution. A baseline body is
-/// not run where baselineRefusal() objects (the benchmark reports the need instead).
+/// Registers "<stage>/<impl>/<input>/<R>" for every input and resolution (or only those of
+/// @a inputs / @a resolutions where given). A baseline body is not run where baselineRefusal()
+/// objects (the benchmark reports the need instead).
 void registerStage(const std::string& stage, const std::string& impl, bool isBaseline,
-                   StageBody body);
+                   StageBody body, std::vector<std::string> inputs = {},
+                   std::vector<int> resolutions = {});
 
 /// Registers the benchmarks of every stage in input, resolution, stage order, so that the
 /// artefacts prepared for one (input, R) serve all of its stages before they are freed.
