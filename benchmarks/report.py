@@ -13,6 +13,7 @@ from collections import defaultdict
 
 STAGES = ["snap", "rasterize", "concave", "decompose", "pipeline"]
 TARGET_SPEED, TARGET_MEMORY, TARGET_SCALING = 20.0, 10.0, 16.0
+TARGET_MAPPING = 0.70  # mapping queries/s as a fraction of the bare Embree closest-point rate
 SCALING_LO, SCALING_HI, RATIO_R = 256, 4096, 512
 UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
@@ -43,7 +44,8 @@ def load(paths):
             "repetitions": len(bs),
             "iterations": first["iterations"],
             **{c: first.get(c, 0) for c in
-               ("voxels", "voxels_per_s", "bytes", "maxrss_delta", "planes", "pieces")},
+               ("voxels", "voxels_per_s", "bytes", "maxrss_delta", "planes", "pieces",
+                "queries_per_s", "vertices", "skin_vertices")},
         }
     return rows, errors, context
 
@@ -79,6 +81,60 @@ def verdict(value, target, higher_is_better=True):
     return f"MISSED by {value / target:.2f}x ({value:.1f} > {target:g})"
 
 
+def fmt_rate(q):
+    return "-" if not q else f"{q / 1e6:.2f} M/s"
+
+
+def mapping_section(rows, errors):
+    """Queries/s of mapPieces vs the bare Embree loop vs the baseline octree, per input and R."""
+    keys = sorted({(k[2], k[3]) for k in list(rows) + list(errors) if k[0] == "mapping"},
+                  key=lambda k: (k[0], k[1]))
+    if not keys:
+        return ["## Mapping", "", "No mapping benchmarks in this run (bench_mapping).", ""]
+    lines = [f"## Mapping: point queries per second (target: mapping >= {TARGET_MAPPING:.0%} of "
+             "the bare Embree rate)", "",
+             "`mapping`: every vertex mapPieces places (skin: Embree closest point, interface: "
+             "Embree tet location) over the whole stage's wall time, quads and vertex numbering "
+             "included. `Embree`: a bare rtcPointQuery loop with the mapping's closest-point "
+             "callback over the same skin points, in the same process (all CPUs, and one). "
+             "`octree`: the baseline's octree, one thread, on a strided subset of those points.",
+             "",
+             "| input | R | vertices | mapping time | mapping | Embree | Embree 1 thread | "
+             "octree 1 thread | mapping / Embree | octree / Embree 1 thread | target |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    skipped = set()
+    for inp, r in keys:
+        m, e, e1, o = (rows.get(("mapping", impl, inp, r))
+                       for impl in ("engine", "embree", "embree_1thread", "octree"))
+        if m is None and e is None:
+            msg = errors.get(("mapping", "engine", inp, r), "")
+            if "absent" in msg:
+                skipped.add(inp)
+                continue
+            lines.append(f"| {inp} | {r} | - | - | - | - | - | - | - | - | not measured: "
+                         f"{msg or 'no data'} |")
+            continue
+        q = lambda row: row["queries_per_s"] if row else None
+        frac = q(m) / q(e) if q(m) and q(e) else None
+        octo = q(o) / q(e1) if q(o) and q(e1) else None
+        if frac is None:
+            verdict_text = "not measured"
+        elif frac >= TARGET_MAPPING:
+            verdict_text = "met"
+        else:
+            verdict_text = (f"MISSED by {(TARGET_MAPPING - frac) * 100:.0f} points "
+                            f"({frac:.0%} < {TARGET_MAPPING:.0%})")
+        lines.append(f"| {inp} | {r} | {int(m['vertices']) if m else '-'} | "
+                     f"{fmt_time(m['seconds'] if m else None)} | {fmt_rate(q(m))} | "
+                     f"{fmt_rate(q(e))} | {fmt_rate(q(e1))} | {fmt_rate(q(o))} | "
+                     f"{'-' if frac is None else f'{frac:.0%}'} | "
+                     f"{'-' if octo is None else f'{octo:.2f}x'} | {verdict_text} |")
+    lines.append("")
+    if skipped:
+        lines += [f"Mapping inputs skipped (data absent): {', '.join(sorted(skipped))}.", ""]
+    return lines
+
+
 def main():
     out_dir, paths = sys.argv[1], sys.argv[2:]
     rows, errors, context = load(paths)
@@ -92,17 +148,19 @@ def main():
         w = csv.writer(f)
         w.writerow(["stage", "impl", "input", "R", "seconds", "repetitions", "iterations",
                     "active_voxels", "voxels_per_s", "bytes", "maxrss_delta_bytes", "planes",
-                    "pieces", "status", "baseline_bytes_needed"])
+                    "pieces", "status", "baseline_bytes_needed", "queries_per_s", "vertices"])
         for key in sorted(set(rows) | set(errors), key=lambda k: (k[2], k[3], STAGES.index(k[0])
                                                                     if k[0] in STAGES else 99, k[1])):
             if key in rows:
                 r = rows[key]
                 w.writerow([*key, f"{r['seconds']:.6g}", r["repetitions"], r["iterations"],
                             int(r["voxels"]), f"{r['voxels_per_s']:.4g}", int(r["bytes"]),
-                            int(r["maxrss_delta"]), int(r["planes"]), int(r["pieces"]), "ok", ""])
+                            int(r["maxrss_delta"]), int(r["planes"]), int(r["pieces"]), "ok", "",
+                            f"{r['queries_per_s']:.4g}" if r["queries_per_s"] else "",
+                            int(r["vertices"]) if r["vertices"] else ""])
             else:
                 w.writerow([*key, "", "", "", "", "", "", "", "", "", errors[key],
-                            needs(errors[key]) or ""])
+                            needs(errors[key]) or "", "", ""])
 
     def t(stage, impl, inp, r):
         row = rows.get((stage, impl, inp, r))
@@ -192,8 +250,7 @@ def main():
                 "time budget (BASELINE_MAX_R)"
             lines.append(f"| {inp} | {r} | {fmt_bytes(needs(m))} | {why} |")
         lines.append("")
-    lines += ["Mapping (Embree closest-point throughput, mapping stage): not benchmarked yet; "
-              "it waits for the mapping module.", ""]
+    lines += mapping_section(rows, errors)
     with open(os.path.join(out_dir, "summary.md"), "w") as f:
         f.write("\n".join(lines))
 
