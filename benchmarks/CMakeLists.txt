@@ -30,7 +30,9 @@ foreach(src ${bench_sources})
     set_tests_properties(bench_smoke_${name} PROPERTIES TIMEOUT 120 LABELS bench)
   endif()
 endforeach()
-# The mapping benchmark measures Embree's bare closest-point loop beside mapPieces.
+# The mapping benchmark runs the mapping's own closest-point callback (private header
+# mapping/src/point_query.h) in a bare Embree loop beside mapPieces.
 if(TARGET bench_mapping)
   target_link_libraries(bench_mapping PRIVATE embree)
+  target_include_directories(bench_mapping PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 endif()

@@ -3,7 +3,8 @@
 //   mapping/engine          mapPieces on the decomposition (one piece per cuboid); queries = all
 //                           vertices located (skin: Embree closest point, interface: tets)
 //   mapping/embree          a bare rtcPointQuery loop over the skin vertices' lattice positions
-//                           with the mapping's closest-point callback, TBB on all CPUs
+//                           with the mapping's own closest-point callback (mapping/src/
+//                           point_query.h) on a scene like SurfaceLocator's, TBB on all CPUs
 //   mapping/embree_1thread  the same on one thread
 //   mapping/octree          the baseline's octree (the paper's point location), one thread, on
 //                           an evenly strided subset of the same points (at most kOctreeQueries)
@@ -14,12 +15,11 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include <cmath>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 
 #include "bench_support.h"
+#include "point_query.h"  // mapping/src: the mapping's own closest-point callback
 
 namespace polyfab::bench {
 namespace {
@@ -94,39 +94,6 @@ double mapStage(const std::string& name, int r, Counters& counters) {
 
 // --- the bare Embree loop ---------------------------------------------------------------------
 
-/// One closest-point query, as SurfaceLocator's callback keeps it (double precision distances,
-/// ties to the smaller id, the radius shrinks to the best distance).
-struct RawQuery {
-  const std::vector<Vector3d>* points;
-  const std::vector<std::array<int, 3>>* triangles;
-  Vector3d p;
-  double bestD2 = std::numeric_limits<double>::infinity();
-  int triangle = -1;
-  Vector3d barycentric = Vector3d::Zero();
-};
-
-float radiusAbove(double d) {
-  return std::nextafter(static_cast<float>(d), std::numeric_limits<float>::infinity());
-}
-
-bool rawCallback(RTCPointQueryFunctionArguments* args) {
-  auto& q = *static_cast<RawQuery*>(args->userPtr);
-  const int t = static_cast<int>(args->primID);
-  const auto& tri = (*q.triangles)[t];
-  const Vector3d &a = (*q.points)[tri[0]], &b = (*q.points)[tri[1]], &c = (*q.points)[tri[2]];
-  const Vector3d w = mapping::closestPointBarycentric(q.p, a, b, c);
-  const double d2 = (q.p - (w[0] * a + w[1] * b + w[2] * c)).squaredNorm();
-  const double radius = args->query->radius;
-  if (d2 > radius * radius || !(d2 < q.bestD2 || (d2 == q.bestD2 && t < q.triangle))) return false;
-  q.bestD2 = d2;
-  q.triangle = t;
-  q.barycentric = w;
-  const float r = radiusAbove(std::sqrt(d2));
-  if (r >= args->query->radius) return false;
-  args->query->radius = r;
-  return true;
-}
-
 /// A triangle scene of the snapped polycube, built once per (input, R).
 class RawScene {
  public:
@@ -160,16 +127,8 @@ class RawScene {
   /// Closest triangle of @a p within the mapping's initial radius (1e-2; skin points lie on the
   /// surface, so one query suffices); -1 when none.
   int locate(const Vector3d& p) const {
-    RawQuery q{&mPoints, &mTriangles, p};
-    RTCPointQuery query;
-    query.x = static_cast<float>(p.x());
-    query.y = static_cast<float>(p.y());
-    query.z = static_cast<float>(p.z());
-    query.radius = radiusAbove(1e-2);
-    query.time = 0;
-    RTCPointQueryContext context;
-    rtcInitPointQueryContext(&context);
-    rtcPointQuery(mScene, &query, &context, rawCallback, &q);
+    mapping::detail::SurfaceQuery q{&mPoints, &mTriangles, p};
+    mapping::detail::runPointQuery(mScene, p, 1e-2, mapping::detail::surfaceCallback, &q);
     return q.triangle;
   }
 

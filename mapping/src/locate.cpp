@@ -10,8 +10,15 @@
 #include <string>
 
 #include "embree_device.h"
+#include "point_query.h"
 
 namespace polyfab::mapping {
+
+using detail::offerCandidate;
+using detail::radiusAbove;
+using detail::runPointQuery;
+using detail::surfaceCallback;
+using detail::SurfaceQuery;
 
 namespace {
 
@@ -19,12 +26,6 @@ using Eigen::Vector3d;
 using Eigen::Vector4d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A float radius no smaller than d, so that Embree never culls the primitive at distance d.
-float radiusAbove(double d) {
-  float r = static_cast<float>(d);
-  return std::nextafter(r, std::numeric_limits<float>::infinity());
-}
 
 float floorFloat(double x) {
   float f = static_cast<float>(x);
@@ -62,36 +63,6 @@ std::vector<HitT> locateAll(const std::vector<Vector3d>& points, const LocateOne
                       for (std::size_t i = r.begin(); i != r.end(); ++i) hits[i] = one(points[i]);
                     });
   return hits;
-}
-
-// Offer a candidate at squared distance d2 to a closest-point search: accepted when within the
-// query radius and closer (ties: smaller id); an accepted candidate shrinks the radius.
-template <typename WeightsT>
-bool offerCandidate(RTCPointQueryFunctionArguments* args, double d2, int id,
-                    const WeightsT& weights, double& bestD2, int& bestId, WeightsT& bestWeights) {
-  const double radius = args->query->radius;
-  if (d2 > radius * radius) return false;
-  if (!(d2 < bestD2 || (d2 == bestD2 && id < bestId))) return false;
-  bestD2 = d2;
-  bestId = id;
-  bestWeights = weights;
-  const float r = radiusAbove(std::sqrt(d2));
-  if (r >= args->query->radius) return false;
-  args->query->radius = r;
-  return true;
-}
-
-void runPointQuery(RTCScene scene, const Vector3d& point, double radius,
-                   RTCPointQueryFunction callback, void* user) {
-  RTCPointQuery query;
-  query.x = static_cast<float>(point.x());
-  query.y = static_cast<float>(point.y());
-  query.z = static_cast<float>(point.z());
-  query.radius = radiusAbove(radius);
-  query.time = 0;
-  RTCPointQueryContext context;  // one per call: queries run on many threads
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(scene, &query, &context, callback, user);
 }
 
 }  // namespace
@@ -146,16 +117,44 @@ Vector3d closestPointBarycentric(const Vector3d& p, const Vector3d& a, const Vec
   return best;
 }
 
+namespace {
+
+// The query-independent part of tetBarycentric(), kept per tet by VolumeLocator (the same
+// arithmetic, so the same weights to the bit).
+struct TetFrame {
+  Vector3d a, ab, ac, ad, normal;  // normal = ac x ad
+  double det = 0;
+  bool valid = false;  // not degenerate
+};
+
+TetFrame tetFrame(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vector3d& d) {
+  TetFrame f;
+  f.a = a;
+  f.ab = b - a;
+  f.ac = c - a;
+  f.ad = d - a;
+  f.normal = f.ac.cross(f.ad);
+  f.det = f.ab.dot(f.normal);
+  const double scale = f.ab.norm() * f.ac.norm() * f.ad.norm();
+  f.valid = std::abs(f.det) > 1e-14 * scale;
+  return f;
+}
+
+Vector4d frameBarycentric(const TetFrame& f, const Vector3d& p) {
+  const Vector3d ap = p - f.a;
+  const double wb = ap.dot(f.normal) / f.det;
+  const double wc = f.ab.dot(ap.cross(f.ad)) / f.det;
+  const double wd = f.ab.dot(f.ac.cross(ap)) / f.det;
+  return Vector4d(1 - wb - wc - wd, wb, wc, wd);
+}
+
+}  // namespace
+
 bool tetBarycentric(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c,
                     const Vector3d& d, Vector4d& weights) {
-  const Vector3d ab = b - a, ac = c - a, ad = d - a, ap = p - a;
-  const double det = ab.dot(ac.cross(ad));
-  const double scale = ab.norm() * ac.norm() * ad.norm();
-  if (!(std::abs(det) > 1e-14 * scale)) return false;
-  const double wb = ap.dot(ac.cross(ad)) / det;
-  const double wc = ab.dot(ap.cross(ad)) / det;
-  const double wd = ab.dot(ac.cross(ap)) / det;
-  weights = Vector4d(1 - wb - wc - wd, wb, wc, wd);
+  const TetFrame f = tetFrame(a, b, c, d);
+  if (!f.valid) return false;
+  weights = frameBarycentric(f, p);
   return true;
 }
 
@@ -170,31 +169,7 @@ struct SurfaceLocator::Impl {
   double extent = 1;
 };
 
-namespace {
-
-struct SurfaceQuery {
-  const std::vector<Vector3d>* points;
-  const std::vector<std::array<int, 3>>* triangles;
-  Vector3d p;
-  double bestD2 = kInf;
-  int triangle = -1;
-  Vector3d barycentric = Vector3d::Zero();
-};
-
-bool surfaceCallback(RTCPointQueryFunctionArguments* args) {
-  auto& q = *static_cast<SurfaceQuery*>(args->userPtr);
-  const int t = static_cast<int>(args->primID);
-  const auto& tri = (*q.triangles)[t];
-  const auto& pts = *q.points;
-  const Vector3d& a = pts[tri[0]];
-  const Vector3d& b = pts[tri[1]];
-  const Vector3d& c = pts[tri[2]];
-  const Vector3d w = closestPointBarycentric(q.p, a, b, c);
-  const double d2 = (q.p - (w[0] * a + w[1] * b + w[2] * c)).squaredNorm();
-  return offerCandidate(args, d2, t, w, q.bestD2, q.triangle, q.barycentric);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 SurfaceLocator::SurfaceLocator(const std::vector<Vector3d>& points,
                                const std::vector<std::array<int, 3>>& triangles)
@@ -260,6 +235,7 @@ struct VolumeLocator::Impl {
   std::vector<Vector3d> points;
   std::vector<std::array<int, 4>> tets;
   std::vector<std::array<float, 6>> bounds;
+  std::vector<TetFrame> frames;
   double extent = 1;
 };
 
@@ -295,8 +271,10 @@ bool tetCallback(RTCPointQueryFunctionArguments* args) {
   const Vector3d* v[4] = {&pts[tet[0]], &pts[tet[1]], &pts[tet[2]], &pts[tet[3]]};
   if (!q.nearest) {
     if (q.tet >= 0 && t > q.tet) return false;  // keep the smallest containing id
-    Vector4d w;
-    if (tetBarycentric(q.p, *v[0], *v[1], *v[2], *v[3], w) && w.minCoeff() >= -q.tolerance) {
+    const TetFrame& f = q.impl->frames[t];
+    if (!f.valid) return false;
+    const Vector4d w = frameBarycentric(f, q.p);
+    if (w.minCoeff() >= -q.tolerance) {
       q.tet = t;
       q.barycentric = w;
       q.bestD2 = 0;
@@ -345,6 +323,15 @@ VolumeLocator::VolumeLocator(const std::vector<Vector3d>& points,
       m.bounds[i][3 + k] = ceilFloat(hi[k]);
     }
   }
+  m.frames.resize(tets.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const auto& t = tets[i];
+                        m.frames[i] =
+                            tetFrame(points[t[0]], points[t[1]], points[t[2]], points[t[3]]);
+                      }
+                    });
   RTCGeometry geom = rtcNewGeometry(m.device.get(), RTC_GEOMETRY_TYPE_USER);
   m.device.check("rtcNewGeometry(user)");
   rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(tets.size()));
