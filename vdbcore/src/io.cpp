@@ -1,5 +1,6 @@
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -1029,6 +1030,27 @@ void writeStreamed(const fs::path& path, bool binary, const Body& body) {
       binary);
 }
 
+// Append line(i) for i in [0, count) to @a out, in order: blocks of lines are formatted in
+// parallel (each line depends only on its index), then written in sequence, a batch at a time.
+template <class Line>
+void formatLines(TextOut& out, std::size_t count, const Line& line) {
+  constexpr std::size_t kBlock = 8192, kBatch = 64;
+  std::vector<TextOut> parts(std::min(kBatch, (count + kBlock - 1) / kBlock));
+  for (std::size_t first = 0; first < count; first += kBlock * kBatch) {
+    const std::size_t blocks = std::min(kBatch, (count - first + kBlock - 1) / kBlock);
+    tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+      TextOut& part = parts[b];
+      part.str().clear();
+      const std::size_t begin = first + b * kBlock, end = std::min(count, begin + kBlock);
+      for (std::size_t i = begin; i < end; ++i) line(part, i);
+    });
+    for (std::size_t b = 0; b < blocks; ++b) {
+      out << std::string_view(parts[b].str());
+      out.spill();
+    }
+  }
+}
+
 // Group name of face i: per face, or through WriteOptions::faceGroups.
 const std::string& faceGroupName(const WriteOptions& options, std::size_t i) {
   return options.faceGroups.empty() ? options.groupNames[i]
@@ -1135,20 +1157,17 @@ void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points, 
   writeStreamed(path, false, [&](TextOut& out) {
     commentLines(out, options.comment, "# ");
     if (!mtllib.empty()) out << "mtllib " << mtllib << '\n';
-    for (const auto& p : points) {
-      (out << "v ").point(p) << '\n';
-      out.spill();
-    }
-    for (std::size_t i = 0; i < faces.size(); ++i) {
+    formatLines(out, points.size(),
+                [&](TextOut& o, std::size_t i) { (o << "v ").point(points[i]) << '\n'; });
+    formatLines(out, faces.size(), [&](TextOut& o, std::size_t i) {
       if (groups && (i == 0 || faceGroupName(options, i) != faceGroupName(options, i - 1)))
-        out << "g " << groupName(faceGroupName(options, i)) << '\n';
+        o << "g " << groupName(faceGroupName(options, i)) << '\n';
       if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
-        out << "usemtl color" << material[i] << '\n';
-      out << 'f';
-      for (int v : faces[i]) out << ' ' << v + 1;
-      out << '\n';
-      out.spill();
-    }
+        o << "usemtl color" << material[i] << '\n';
+      o << 'f';
+      for (int v : faces[i]) o << ' ' << v + 1;
+      o << '\n';
+    });
   });
 }
 
