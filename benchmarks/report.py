@@ -58,7 +58,7 @@ def needs(message):
 def fmt_time(s):
     if s is None:
         return "-"
-    return f"{s * 1e3:.3g} ms" if s < 10 else f"{s:.3g} s"
+    return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"
 
 
 def fmt_bytes(b):
@@ -87,8 +87,12 @@ def fmt_rate(q):
 
 def mapping_section(rows, errors):
     """Queries/s of mapPieces vs the bare Embree loop vs the baseline octree, per input and R."""
+    order = []
+    for k in list(rows) + list(errors):
+        if k[0] == "mapping" and k[2] not in order:
+            order.append(k[2])
     keys = sorted({(k[2], k[3]) for k in list(rows) + list(errors) if k[0] == "mapping"},
-                  key=lambda k: (k[0], k[1]))
+                  key=lambda k: (order.index(k[0]), k[1]))
     if not keys:
         return ["## Mapping", "", "No mapping benchmarks in this run (bench_mapping).", ""]
     lines = [f"## Mapping: point queries per second (target: mapping >= {TARGET_MAPPING:.0%} of "
@@ -140,7 +144,7 @@ def main():
     rows, errors, context = load(paths)
     inputs = []
     for key in list(rows) + list(errors):
-        if key[2] not in inputs:
+        if key[2] not in inputs and key[0] in STAGES:
             inputs.append(key[2])
     resolutions = sorted({k[3] for k in list(rows) + list(errors)})
 
@@ -189,6 +193,15 @@ def main():
     if missing:
         lines += [f"Skipped inputs (data absent): {', '.join(missing)}.", ""]
 
+    if not inputs:  # a mapping-only run (bench_mapping alone)
+        lines = ["# polyfab benchmarks: mapping", "",
+                 f"Host: {context.get('host_name', '?')}, {context.get('num_cpus', '?')} CPUs, "
+                 f"{context.get('date', '')}. Times are medians of the repetitions.", ""]
+        lines += mapping_section(rows, errors)
+        with open(os.path.join(out_dir, "summary.md"), "w") as f:
+            f.write("\n".join(lines))
+        print(f"wrote {out_dir}/results.csv and summary.md (mapping only, no plot)", file=sys.stderr)
+        return
     lines += [f"## End to end at R={RATIO_R} (target: >= {TARGET_SPEED:g}x faster, "
               f">= {TARGET_MEMORY:g}x less memory)", "",
               "| input | engine | engine 1 thread | baseline | speed-up | speed-up (1 thread) | "
