@@ -2,160 +2,19 @@
 #include <polyfab/mapping/locate.h>
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/vdbcore/error.h>
+#include <polyfab/vdbcore/memory.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <string>
 
 #include "quadding.h"
 
 namespace polyfab::mapping {
-
-namespace detail {
-
-std::vector<int> sampleCoordinates(const std::vector<int>& planes, int quadSize) {
-  std::vector<int> s = planes;
-  if (planes.size() >= 2 && quadSize > 0) {
-    const long long lo = planes.front(), hi = planes.back();
-    // First multiple of quadSize >= lo (floor division for negative coordinates).
-    long long first = lo / quadSize * quadSize;
-    if (first < lo) first += quadSize;
-    for (long long x = first; x <= hi; x += quadSize) s.push_back(int(x));
-  }
-  std::sort(s.begin(), s.end());
-  s.erase(std::unique(s.begin(), s.end()), s.end());
-  return s;
-}
-
-namespace {
-
-using Key = std::uint64_t;
-
-struct RawPiece {
-  std::vector<std::array<Key, 4>> quads;
-  std::vector<FaceTag> tags;
-  std::vector<int> neighbours;
-};
-
-}  // namespace
-
-void buildBoundaryQuads(const CellGrid& grid, int quadSize, Pieces& pieces) {
-  if (quadSize < 1)
-    throw InputError("", 0, "quad size " + std::to_string(quadSize) + " is not positive",
-                     "use a quad size of at least 1 lattice cell");
-  std::array<std::vector<int>, 3> samples;
-  std::array<std::vector<int>, 3> planeSample;  // sample index of each plane
-  for (int a = 0; a < 3; ++a) {
-    if (grid.planes[a].size() != std::size_t(grid.dims[a]) + 1)
-      throw GeometryError("mapping: lattice planes and cell counts disagree");
-    samples[a] = sampleCoordinates(grid.planes[a], quadSize);
-    for (int c : grid.planes[a])
-      planeSample[a].push_back(
-          int(std::lower_bound(samples[a].begin(), samples[a].end(), c) - samples[a].begin()));
-  }
-  const Key nx = samples[0].size(), ny = samples[1].size();
-  auto key = [&](const std::array<int, 3>& s) { return Key(s[0]) + nx * (Key(s[1]) + ny * s[2]); };
-
-  const int pieceCount = int(pieces.pieces.size());
-  std::vector<RawPiece> raw(pieceCount);
-  auto cellAt = [&](int a, int along, int cu, int cv, int& piece, bool& inside) {
-    piece = -1;
-    inside = false;
-    if (along < 0 || along >= grid.dims[a]) return;
-    std::array<int, 3> c{};
-    c[a] = along;
-    c[(a + 1) % 3] = cu;
-    c[(a + 2) % 3] = cv;
-    const std::size_t idx = grid.index(c[0], c[1], c[2]);
-    piece = grid.piece[idx];
-    inside = grid.inside[idx] != 0;
-  };
-  for (int a = 0; a < 3; ++a) {
-    const int u = (a + 1) % 3, v = (a + 2) % 3;
-    for (int p = 0; p <= grid.dims[a]; ++p) {
-      const int sa = planeSample[a][p];
-      for (int cv = 0; cv < grid.dims[v]; ++cv) {
-        for (int cu = 0; cu < grid.dims[u]; ++cu) {
-          int lo, hi;
-          bool insideLo, insideHi;
-          cellAt(a, p - 1, cu, cv, lo, insideLo);
-          cellAt(a, p, cu, cv, hi, insideHi);
-          if (lo == hi) continue;  // same piece, or neither side in a piece
-          for (int sv = planeSample[v][cv]; sv < planeSample[v][cv + 1]; ++sv) {
-            for (int su = planeSample[u][cu]; su < planeSample[u][cu + 1]; ++su) {
-              std::array<Key, 4> q;
-              const int cornerU[4] = {su, su + 1, su + 1, su};
-              const int cornerV[4] = {sv, sv, sv + 1, sv + 1};
-              for (int k = 0; k < 4; ++k) {
-                std::array<int, 3> s{};
-                s[a] = sa;
-                s[u] = cornerU[k];
-                s[v] = cornerV[k];
-                q[k] = key(s);
-              }
-              // Low-side piece: outward normal +a (u x v = a), order 0-1-2-3.
-              if (lo >= 0) {
-                raw[lo].quads.push_back(q);
-                raw[lo].tags.push_back(insideHi ? FaceTag::Interface : FaceTag::Skin);
-                raw[lo].neighbours.push_back(hi);
-              }
-              // High-side piece: normal -a, reversed order keeping the 0-2 diagonal.
-              if (hi >= 0) {
-                raw[hi].quads.push_back({q[0], q[3], q[2], q[1]});
-                raw[hi].tags.push_back(insideLo ? FaceTag::Interface : FaceTag::Skin);
-                raw[hi].neighbours.push_back(lo);
-              }
-            }
-          }
-        }
-      }
-    }
-  }
-
-  // One global vertex per distinct lattice point: sort + unique of the sample keys.
-  std::size_t total = 0;
-  for (const auto& r : raw) total += r.quads.size();
-  std::vector<Key> keys;
-  keys.reserve(4 * total);
-  for (const auto& r : raw)
-    for (const auto& q : r.quads) keys.insert(keys.end(), q.begin(), q.end());
-  tbb::parallel_sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-
-  pieces.latticePoints.resize(keys.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keys.size(), 4096),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                        const Key k = keys[i];
-                        pieces.latticePoints[i] = Eigen::Vector3i(
-                            samples[0][k % nx], samples[1][(k / nx) % ny], samples[2][k / nx / ny]);
-                      }
-                    });
-  pieces.onSkin.assign(keys.size(), 0);
-  tbb::parallel_for(0, pieceCount, [&](int p) {
-    PieceMesh& piece = pieces.pieces[p];
-    RawPiece& r = raw[p];
-    piece.quads.resize(r.quads.size());
-    for (std::size_t f = 0; f < r.quads.size(); ++f)
-      for (int k = 0; k < 4; ++k)
-        piece.quads[f][k] =
-            int(std::lower_bound(keys.begin(), keys.end(), r.quads[f][k]) - keys.begin());
-    piece.tags = std::move(r.tags);
-    piece.neighbours = std::move(r.neighbours);
-    r.quads = {};
-  });
-  // Skin flags: corners of skin quads (serial: distinct pieces share vertices).
-  for (const auto& piece : pieces.pieces)
-    for (std::size_t f = 0; f < piece.quads.size(); ++f)
-      if (piece.tags[f] == FaceTag::Skin)
-        for (int v : piece.quads[f]) pieces.onSkin[v] = 1;
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -193,6 +52,23 @@ std::vector<Vector3d> affineGuess(const Pieces& pieces) {
   return guess;
 }
 
+// Locate every vertex of @a ids in parallel with @a place(i, id), which returns false when it
+// cannot; throws through @a fail(id) for the first such vertex in id order (thread-independent).
+template <typename Place, typename Fail>
+void placeAll(const std::vector<int>& ids, const Place& place, const Fail& fail) {
+  std::atomic<std::size_t> firstFailure{ids.size()};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        if (!place(ids[i])) {
+                          std::size_t seen = firstFailure.load();
+                          while (i < seen && !firstFailure.compare_exchange_weak(seen, i)) {
+                          }
+                        }
+                    });
+  if (firstFailure.load() < ids.size()) fail(ids[firstFailure.load()]);
+}
+
 void placeSkinVertices(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                        const std::vector<int>& ids, Pieces& pieces) {
   if (ids.empty()) return;
@@ -200,44 +76,46 @@ void placeSkinVertices(const vdbcore::MeshPair& pair, const vdbcore::SnappedPoly
     throw GeometryError(
         "mapping: the snapped polycube has no triangles to locate skin vertices on");
   SurfaceLocator locator(polycube.points, polycube.triangles);
-  std::vector<Vector3d> query(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    query[i] = pieces.latticePoints[ids[i]].cast<double>();
-  const std::vector<SurfaceHit> hits = locator.locate(query, 1e-2);
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const SurfaceHit& h = hits[i];
-    if (h.triangle < 0)
-      throw GeometryError("mapping: skin vertex at lattice point (" +
-                          std::to_string(pieces.latticePoints[ids[i]].x()) + ", " +
-                          std::to_string(pieces.latticePoints[ids[i]].y()) + ", " +
-                          std::to_string(pieces.latticePoints[ids[i]].z()) +
-                          ") has no polycube triangle near it");
-    const auto& t = polycube.triangles[h.triangle];
-    pieces.points[ids[i]] = h.barycentric[0] * pair.modelPoints[t[0]] +
+  placeAll(
+      ids,
+      [&](int id) {
+        const SurfaceHit h = locator.locate(pieces.latticePoints[id].cast<double>(), 1e-2);
+        if (h.triangle < 0) return false;
+        const auto& t = polycube.triangles[h.triangle];
+        pieces.points[id] = h.barycentric[0] * pair.modelPoints[t[0]] +
                             h.barycentric[1] * pair.modelPoints[t[1]] +
                             h.barycentric[2] * pair.modelPoints[t[2]];
-  }
+        return true;
+      },
+      [&](int id) {
+        const Eigen::Vector3i& l = pieces.latticePoints[id];
+        throw GeometryError("mapping: skin vertex at lattice point (" + std::to_string(l.x()) +
+                            ", " + std::to_string(l.y()) + ", " + std::to_string(l.z()) +
+                            ") has no polycube triangle near it");
+      });
 }
 
 void placeVolumeInterior(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                          const std::vector<int>& ids, Pieces& pieces) {
   if (ids.empty()) return;
   VolumeLocator locator(polycube.points, pair.tets);
-  std::vector<Vector3d> query(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    query[i] = pieces.latticePoints[ids[i]].cast<double>();
-  const std::vector<TetHit> hits = locator.locate(query);
-  std::size_t fallbacks = 0;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const TetHit& h = hits[i];
-    if (h.tet < 0) throw GeometryError("mapping: an interface vertex found no polycube tet");
-    if (!h.contained) ++fallbacks;
-    const auto& t = pair.tets[h.tet];
-    Vector3d p = Vector3d::Zero();
-    for (int k = 0; k < 4; ++k) p += h.barycentric[k] * pair.modelPoints[t[k]];
-    pieces.points[ids[i]] = p;
-  }
-  pieces.fallbacks += fallbacks;
+  std::atomic<std::size_t> fallbacks{0};
+  placeAll(
+      ids,
+      [&](int id) {
+        const TetHit h = locator.locate(pieces.latticePoints[id].cast<double>());
+        if (h.tet < 0) return false;
+        if (!h.contained) fallbacks.fetch_add(1, std::memory_order_relaxed);
+        const auto& t = pair.tets[h.tet];
+        Vector3d p = Vector3d::Zero();
+        for (int k = 0; k < 4; ++k) p += h.barycentric[k] * pair.modelPoints[t[k]];
+        pieces.points[id] = p;
+        return true;
+      },
+      [](int) -> void {
+        throw GeometryError("mapping: an interface vertex found no polycube tet");
+      });
+  pieces.fallbacks += fallbacks.load();
 }
 
 void placeHarmonicInterior(Pieces& pieces) {
@@ -371,9 +249,14 @@ Pieces mapPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& 
     std::sort(pieces.pieces[p].cuboids.begin(), pieces.pieces[p].cuboids.end());
   }
   detail::buildBoundaryQuads(grid, options.quadSize, pieces);
+  vdbcore::detail::reserveLarge(pieces.points, pieces.latticePoints.size());
   pieces.points.assign(pieces.latticePoints.size(), Vector3d::Zero());
 
+  const std::size_t skinCount =
+      std::size_t(std::count(pieces.onSkin.begin(), pieces.onSkin.end(), std::uint8_t(1)));
   std::vector<int> skin, interior;
+  vdbcore::detail::reserveLarge(skin, skinCount);
+  vdbcore::detail::reserveLarge(interior, pieces.onSkin.size() - skinCount);
   for (std::size_t i = 0; i < pieces.onSkin.size(); ++i)
     (pieces.onSkin[i] ? skin : interior).push_back(int(i));
   pieces.skinVertices = skin.size();
