@@ -1,6 +1,8 @@
 #include <polyfab/mapping/checks.h>
 #include <polyfab/vdbcore/error.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <numeric>
 #include <utility>
@@ -92,6 +94,13 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
   check.outward = piece.volume > 0;
   check.euler = int(check.vertices) - int(check.edges) + int(check.faces);
   return check;
+}
+
+std::vector<PieceCheck> checkPieces(const Pieces& pieces) {
+  std::vector<PieceCheck> checks(pieces.pieces.size());
+  tbb::parallel_for(std::size_t(0), checks.size(),
+                    [&](std::size_t i) { checks[i] = checkPiece(pieces, int(i)); });
+  return checks;
 }
 
 }  // namespace polyfab::mapping

@@ -189,9 +189,12 @@ int runDecompose(const DecomposeArgs& args) {
     double volume = 0;
     std::size_t balls = 0, skin = 0, interface = 0;
     auto& list = report["pieces"];
+    t = std::chrono::steady_clock::now();
+    const std::vector<mapping::PieceCheck> checks = mapping::checkPieces(pieces);
+    timings["checks"] = msSince(t);
     for (std::size_t i = 0; i < pieces.pieces.size(); ++i) {
       const auto& piece = pieces.pieces[i];
-      const auto check = mapping::checkPiece(pieces, int(i));
+      const auto& check = checks[i];
       volume += piece.volume;
       balls += check.isBall();
       skin += piece.skinFaces;

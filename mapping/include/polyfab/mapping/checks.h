@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace polyfab::mapping {
 
@@ -32,5 +33,8 @@ struct PieceCheck {
 /// @brief Check the topology and orientation of piece @a piece.
 /// @throw InputError when @a piece is out of range.
 PieceCheck checkPiece(const Pieces& pieces, int piece);
+
+/// @brief checkPiece() of every piece, in parallel; result i is piece i.
+std::vector<PieceCheck> checkPieces(const Pieces& pieces);
 
 }  // namespace polyfab::mapping
