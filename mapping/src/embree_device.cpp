@@ -2,6 +2,12 @@
 
 #include <polyfab/vdbcore/error.h>
 
+#include <polyfab/mapping/pieces.h>
+
+namespace polyfab::mapping {
+const char* embreeVersion() { return RTC_VERSION_STRING; }
+}  // namespace polyfab::mapping
+
 namespace polyfab::mapping::detail {
 
 namespace {

@@ -36,8 +36,15 @@ struct Both {
   baseline::EdgeSweep edges;
 };
 
+// The cells as given: scale 1 (the default would scale integer polycubes up to >= 64 cells).
+vdbcore::SnapOptions unitScale() {
+  vdbcore::SnapOptions o;
+  o.scale = 1;
+  return o;
+}
+
 // Both pipelines from one snapped polycube.
-Both runBoth(const vdbcore::MeshPair& pair, const vdbcore::SnapOptions& snap = {}) {
+Both runBoth(const vdbcore::MeshPair& pair, const vdbcore::SnapOptions& snap = unitScale()) {
   const vdbcore::SnappedPolycube snapped = vdbcore::snapPolycube(pair, snap);
   Both out;
   out.engine = sweep::decompose(vdbcore::rasterize(snapped));
@@ -56,7 +63,7 @@ void expectSamePieces(const Both& b, const std::string& what) {
 
 TEST(Baseline, VoxelizeMatchesTheCells) {
   const Voxels v = randomBoxes(3, 5);
-  const auto snapped = vdbcore::snapPolycube(baseline::pairFromCells(cellsOf(v)));
+  const auto snapped = vdbcore::snapPolycube(baseline::pairFromCells(cellsOf(v)), unitScale());
   const baseline::DenseLattice dense = baseline::voxelize(snapped);
   EXPECT_EQ(dense.insideCount, v.count());
   for (int k = 0; k < dense.dims[2]; ++k)

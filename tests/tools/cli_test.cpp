@@ -161,6 +161,8 @@ TEST(Cli, DecomposeTheGoodUEndToEnd) {
     EXPECT_TRUE(j["timings_ms"].contains(stage)) << stage;
   EXPECT_EQ(j["parameters"]["cuts"], "paper");
   EXPECT_EQ(j["version"].get<std::string>().rfind("0.", 0), 0u);
+  for (const char* lib : {"polyfab", "openvdb", "tbb", "eigen", "embree"})
+    EXPECT_FALSE(j["versions"][lib].get<std::string>().empty()) << lib;
   // The groups of the assembly: one skin group per piece.
   const std::string all = readText(dir / "pieces.obj");
   for (int i = 0; i < 5; ++i)

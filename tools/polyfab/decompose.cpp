@@ -8,6 +8,7 @@
 #include <polyfab/vdbcore/io.h>
 #include <polyfab/vdbcore/lattice.h>
 #include <polyfab/vdbcore/output_folder.h>
+#include <polyfab/vdbcore/version.h>
 #include <tbb/global_control.h>
 
 #include <cstdio>
@@ -119,6 +120,10 @@ int runDecompose(const DecomposeArgs& args) {
                           {"snap_tolerance", args.pair.snap.snapTolerance},
                           {"align_tolerance", args.pair.snap.alignTolerance}};
   report["version"] = POLYFAB_VERSION;
+  nlohmann::ordered_json versions = {{"polyfab", vdbcore::version()}};
+  for (const auto& [name, v] : vdbcore::dependencyVersions()) versions[name] = v;
+  versions["embree"] = mapping::embreeVersion();
+  report["versions"] = versions;
   report["model"] = std::filesystem::absolute(pair.modelPath).string();
   report["polycube"] = std::filesystem::absolute(pair.polycubePath).string();
   report["pair"] = pairJson(pair);

@@ -59,6 +59,9 @@ struct Pieces {
   bool mirrored = false;      ///< model orientation is the polycube's mirror: writers flip faces
 };
 
+/// @brief The Embree version the mapping module was built with, e.g. "3.13.5".
+const char* embreeVersion();
+
 /// @brief Map pieces onto the model.
 ///
 /// Each piece's boundary (faces between its cells and other cells) is quadded on the sample
