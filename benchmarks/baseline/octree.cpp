@@ -4,42 +4,13 @@
 #include <limits>
 #include <queue>
 
+#include <polyfab/mapping/locate.h>
+
 #include "baseline.h"
 
 namespace polyfab::baseline {
 
 using Vec3 = Eigen::Vector3d;
-
-Vec3 closestBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Ericson, Real-Time Collision Detection, 5.1.5: Voronoi regions of the vertices, then edges.
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
 
 Octree::Octree(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles,
                int maxLeafTriangles, int maxDepth)
@@ -106,7 +77,9 @@ void Octree::build(int node, std::vector<int> triangles, int depth) {
 double Octree::triangleDistance2(int t, const Vec3& p, Vec3* bary) const {
   const auto& tri = mTriangles[std::size_t(t)];
   const Vec3 &a = mPoints[tri[0]], &b = mPoints[tri[1]], &c = mPoints[tri[2]];
-  *bary = closestBarycentric(p, a, b, c);
+  // The closest point on a triangle is the engine's own routine: the baseline differs in the
+  // search structure (an octree), not in the geometry.
+  *bary = mapping::closestPointBarycentric(p, a, b, c);
   return (p - ((*bary)[0] * a + (*bary)[1] * b + (*bary)[2] * c)).squaredNorm();
 }
 
