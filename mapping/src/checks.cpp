@@ -1,13 +1,11 @@
 #include <polyfab/mapping/checks.h>
+#include <polyfab/vdbcore/detail/union_find.h>
 #include <polyfab/vdbcore/error.h>
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <numeric>
 #include <utility>
-
-#include "union_find.h"
 
 namespace polyfab::mapping {
 
@@ -56,7 +54,7 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
 
   // Corners of one vertex are joined across each manifold edge; a vertex is manifold when its
   // corners form one group.
-  detail::UnionFind corners(4 * piece.quads.size());
+  polyfab::detail::UnionFind corners(4 * piece.quads.size());
   auto cornerOf = [&](int corner, int vertex) {
     // Corner of the face of `corner` that sits at `vertex` (either end of that edge).
     const int f = corner / 4, k = corner % 4;

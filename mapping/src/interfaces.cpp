@@ -1,4 +1,5 @@
 #include <polyfab/mapping/interfaces.h>
+#include <polyfab/vdbcore/detail/union_find.h>
 #include <polyfab/vdbcore/error.h>
 
 #include <Eigen/Eigenvalues>
@@ -8,8 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include "union_find.h"
 
 namespace polyfab::mapping {
 
@@ -32,7 +31,7 @@ HarmonicStats harmonicExtension(const std::vector<std::array<int, 2>>& edgesIn,
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
   // Components of free vertices without any fixed neighbour keep their guess.
-  detail::UnionFind components{std::size_t(n)};
+  polyfab::detail::UnionFind components{std::size_t(n)};
   for (const auto& e : edges) components.unite(e[0], e[1]);
   std::vector<std::uint8_t> anchored(n, 0);
   for (int v = 0; v < n; ++v)

@@ -1,5 +1,6 @@
 // Cuts and labelling on the compressed rectilinear cell grid spanned by the polycube's planes.
 #include <polyfab/sweep/decomposition.h>
+#include <polyfab/vdbcore/detail/union_find.h>
 #include <polyfab/vdbcore/error.h>
 
 #include <algorithm>
@@ -13,19 +14,7 @@ namespace {
 
 using Vec3i = Eigen::Vector3i;
 
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
+using polyfab::detail::UnionFind;
 
 // The compressed grid with its interior faces and their cross-section regions.
 class CellGrid {

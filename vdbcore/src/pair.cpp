@@ -1,3 +1,4 @@
+#include <polyfab/vdbcore/detail/union_find.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/io.h>
 #include <polyfab/vdbcore/pair.h>
@@ -119,29 +120,22 @@ void checkClosedManifold(const std::vector<std::array<int, 3>>& tris, const std:
                      "the polycube must be a closed, oriented 2-manifold; repair the mesh");
 }
 
-int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 void surfaceTopology(const std::vector<std::array<int, 3>>& tris, std::size_t nPoints,
                      PairReport& report) {
-  std::vector<int> parent(nPoints);
-  std::iota(parent.begin(), parent.end(), 0);
+  detail::UnionFind parts(nPoints);
   std::vector<char> used(nPoints, 0);
-  std::size_t edges = 0;
   for (const auto& t : tris)
     for (int i = 0; i < 3; ++i) {
       used[t[i]] = 1;
-      int a = findRoot(parent, t[i]), b = findRoot(parent, t[(i + 1) % 3]);
-      if (a != b) parent[a] = b;
+      parts.unite(t[i], t[(i + 1) % 3]);
     }
-  edges = tris.size() * 3 / 2;
+  // Closed and manifold (checked before): every edge is shared by exactly two triangles.
+  const std::size_t edges = tris.size() * 3 / 2;
   std::size_t vertices = 0, components = 0;
   for (std::size_t v = 0; v < nPoints; ++v)
     if (used[v]) {
       ++vertices;
-      if (findRoot(parent, int(v)) == int(v)) ++components;
+      if (parts.find(int(v)) == int(v)) ++components;
     }
   long chi = long(vertices) - long(edges) + long(tris.size());
   report.components = int(components);

@@ -1,3 +1,4 @@
+#include <polyfab/vdbcore/detail/union_find.h>
 #include <polyfab/vdbcore/error.h>
 #include <polyfab/vdbcore/snap.h>
 
@@ -29,11 +30,6 @@ struct Chart {
   double width = 0;  ///< area / in-plane bounding-box diagonal: tiny for slivers
   std::vector<int> triangles;
 };
-
-int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
 
 // A triangle whose normal is farther than this from every axis belongs to no chart: real polycubes
 // carry zero-area slivers and needles along their edges whose normals point anywhere.
@@ -72,8 +68,7 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
     }
     dir[t] = axis * 2 + (nrm[axis] < 0 ? 1 : 0);
   }
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  detail::UnionFind connected(n);
   std::unordered_map<std::uint64_t, int> edgeOwner;
   edgeOwner.reserve(n * 2);
   for (std::size_t t = 0; t < n; ++t) {
@@ -83,8 +78,7 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
       std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
       auto [it, inserted] = edgeOwner.emplace(key, int(t));
       if (!inserted && dir[it->second] == dir[t]) {
-        int ra = findRoot(parent, it->second), rb = findRoot(parent, int(t));
-        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        connected.unite(it->second, int(t));
       }
     }
   }
@@ -93,7 +87,7 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
   triangleChart.assign(n, -1);
   for (std::size_t t = 0; t < n; ++t) {
     if (dir[t] < 0) continue;
-    int r = findRoot(parent, int(t));
+    int r = connected.find(int(t));
     if (rootChart[r] < 0) {
       rootChart[r] = int(charts.size());
       charts.push_back({dir[t] / 2, (dir[t] & 1) ? -1 : 1, 0, 0, 0, {}});

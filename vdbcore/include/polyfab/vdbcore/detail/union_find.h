@@ -1,11 +1,11 @@
 #pragma once
-// Path-halving union-find over int ids (private to the mapping module).
+// Path-halving union-find over int ids, shared by the stages (not part of the public API).
 
 #include <algorithm>
 #include <numeric>
 #include <vector>
 
-namespace polyfab::mapping::detail {
+namespace polyfab::detail {
 
 class UnionFind {
  public:
@@ -28,4 +28,4 @@ class UnionFind {
   std::vector<int> mParent;
 };
 
-}  // namespace polyfab::mapping::detail
+}  // namespace polyfab::detail
