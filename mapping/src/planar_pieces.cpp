@@ -10,6 +10,7 @@
 
 #include "planar_caps.h"
 #include "planar_clip.h"
+#include "planar_stray.h"
 
 namespace polyfab::mapping {
 
@@ -269,7 +270,6 @@ PlanarPieces cutPlanarPieces(const io::TriMesh& model, const vdbcore::VoxelFrame
     for (std::size_t p = 0; p < caps[a].size(); ++p) caps[a][p].axis = a, caps[a][p].plane = int(p);
   }
   assignFragments(clip, partition, result.pieces, caps);
-  for (auto& piece : result.pieces) piece.skinTriangles = piece.triangles.size();
 
   std::vector<const CapPlane*> planes;
   for (const auto& axis : caps)
@@ -288,8 +288,14 @@ PlanarPieces cutPlanarPieces(const io::TriMesh& model, const vdbcore::VoxelFrame
     result.points[i] = i < model.points.size() ? model.points[i] : frame.toModel(clip.points[i]);
   });
   result.latticePoints = std::move(clip.points);
+  for (auto& piece : result.pieces) piece.region.assign(piece.triangles.size(), piece.id);
+  const detail::StrayReport stray = detail::joinStrayParts(result);
+  result.joinedParts = stray.joined;
+  result.isolatedParts = stray.isolated;
   for (std::size_t p = 0; p < result.pieces.size(); ++p) {
     PlanarPiece& piece = result.pieces[p];
+    piece.skinTriangles = std::size_t(
+        std::count_if(piece.source.begin(), piece.source.end(), [](int s) { return s >= 0; }));
     piece.interfaceTriangles = piece.triangles.size() - piece.skinTriangles;
     piece.volume = pieceVolume(result, int(p));
   }

@@ -189,7 +189,9 @@ void addVoxelPolycube(Json& report, const Result& r) {
                               {"surface_components", r.surface.components},
                               {"cut_points", r.planar.cutPoints},
                               {"corner_points", r.planar.cornerPoints},
-                              {"clipped_triangles", r.planar.clippedTriangles}};
+                              {"clipped_triangles", r.planar.clippedTriangles},
+                              {"joined_parts", r.planar.joinedParts},
+                              {"isolated_parts", r.planar.isolatedParts}};
   if (r.repaired)
     report["repair"] = {{"voxel_size", r.repair.voxelSize},
                         {"hausdorff_estimate", r.repair.hausdorff},

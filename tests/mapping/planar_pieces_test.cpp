@@ -104,6 +104,11 @@ void expectExactPieces(const BareRun& r) {
     const SurfaceCheck c = checkSurface(piece.triangles);
     EXPECT_TRUE(c.closedOriented) << "piece " << p;
     EXPECT_TRUE(c.vertexManifold) << "piece " << p;
+    // One connected closed part of genus 0 (V - E + F = 2), unless its other parts touch no
+    // other piece (the partition's rule leaves those in place, counted).
+    if (P.isolatedParts == 0) {
+      EXPECT_EQ(c.euler, 2) << "piece " << p << " is not a ball";
+    }
     EXPECT_GT(piece.volume, 0) << "piece " << p;
     sum += piece.volume;
   }
@@ -210,7 +215,7 @@ void expectTwinAgrees(const BareRun& r) {
     for (std::size_t t = 0; t < piece.triangles.size(); ++t)
       if (piece.source[t] >= 0) {
         const auto& tri = piece.triangles[t];
-        fast[{int(p), piece.source[t]}] +=
+        fast[{piece.region[t], piece.source[t]}] +=
             area(r.pieces.points[tri[0]], r.pieces.points[tri[1]], r.pieces.points[tri[2]]);
       }
   }

@@ -17,6 +17,11 @@
 ///   a cell of the same piece).
 /// - A region's boundary consists of grid faces, so every interface between two pieces is a
 ///   union of patches each on one axis-aligned lattice plane.
+/// - A region can still hold several disconnected parts of the model (two ears passing through
+///   the same cells beyond the polycube). The part of largest volume keeps the region's piece;
+///   every other part joins the piece it shares the most interface area with (their common
+///   interface disappears), until each piece is one connected part or its other parts touch no
+///   other piece (counted in PlanarPieces::isolatedParts). Interfaces stay on lattice planes.
 /// Every model point belongs to the piece of the grid cell it lies in; the model is nudged off the
 /// lattice planes (vdbcore::voxelFrame()), so no vertex lies on a plane.
 
@@ -71,6 +76,9 @@ struct PlanarPiece {
   std::vector<int> source;
   /// Per triangle: the piece across it (interface), or -1 (skin).
   std::vector<int> neighbour;
+  /// Per triangle: the region of the space partition it lies in: the piece's own id, or the
+  /// region of a stray part that joined this piece (see the file comment).
+  std::vector<int> region;
   std::size_t skinTriangles = 0, interfaceTriangles = 0;
   double volume = 0;  ///< enclosed volume in model units
 };
@@ -86,6 +94,8 @@ struct PlanarPieces {
   std::size_t cutPoints = 0;         ///< points made by cutting (not model vertices, not corners)
   std::size_t cornerPoints = 0;      ///< lattice corners inside the model used by interfaces
   std::size_t clippedTriangles = 0;  ///< model triangles crossed by at least one plane
+  std::size_t joinedParts = 0;       ///< stray parts given to a neighbouring piece
+  std::size_t isolatedParts = 0;     ///< stray parts that touch no other piece (left in place)
 };
 
 /// @brief Options of cutPlanarPieces().

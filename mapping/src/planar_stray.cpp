@@ -1,0 +1,186 @@
+// Stray parts of bare-model pieces join a neighbouring piece (planar_stray.h).
+#include "planar_stray.h"
+
+#include <polyfab/detail/union_find.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace polyfab::mapping::detail {
+
+namespace {
+
+// Connected parts of one piece's triangles over shared edges: a part id per triangle, parts
+// numbered by their first triangle.
+std::vector<int> surfaceParts(const PlanarPiece& piece, int& count) {
+  const std::size_t n = piece.triangles.size();
+  std::vector<std::tuple<int, int, int>> edges;
+  edges.reserve(3 * n);
+  for (std::size_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = piece.triangles[t][k], b = piece.triangles[t][(k + 1) % 3];
+      edges.emplace_back(std::min(a, b), std::max(a, b), int(t));
+    }
+  std::sort(edges.begin(), edges.end());
+  polyfab::detail::UnionFind parts(n);
+  for (std::size_t e = 1; e < edges.size(); ++e)
+    if (std::get<0>(edges[e]) == std::get<0>(edges[e - 1]) &&
+        std::get<1>(edges[e]) == std::get<1>(edges[e - 1]))
+      parts.unite(std::get<2>(edges[e]), std::get<2>(edges[e - 1]));
+  std::vector<int> part(n), number(n, -1);
+  count = 0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const int root = parts.find(int(t));
+    if (number[root] < 0) number[root] = count++;
+    part[t] = number[root];
+  }
+  return part;
+}
+
+std::array<int, 3> sortedTriple(std::array<int, 3> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+double triangleArea(const std::vector<Eigen::Vector3d>& x, const std::array<int, 3>& t) {
+  return 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
+}
+
+// Keep the triangles of @a piece for which @a keep holds, in order.
+template <class Keep>
+void filterTriangles(PlanarPiece& piece, Keep keep) {
+  std::size_t w = 0;
+  for (std::size_t t = 0; t < piece.triangles.size(); ++t) {
+    if (!keep(t)) continue;
+    piece.triangles[w] = piece.triangles[t];
+    piece.source[w] = piece.source[t];
+    piece.neighbour[w] = piece.neighbour[t];
+    piece.region[w] = piece.region[t];
+    ++w;
+  }
+  piece.triangles.resize(w);
+  piece.source.resize(w);
+  piece.neighbour.resize(w);
+  piece.region.resize(w);
+}
+
+// Skin triangles first, each group in its order.
+void skinFirst(PlanarPiece& piece) {
+  PlanarPiece sorted = piece;
+  sorted.triangles.clear(), sorted.source.clear(), sorted.neighbour.clear(), sorted.region.clear();
+  for (bool skin : {true, false})
+    for (std::size_t t = 0; t < piece.triangles.size(); ++t)
+      if ((piece.source[t] >= 0) == skin) {
+        sorted.triangles.push_back(piece.triangles[t]);
+        sorted.source.push_back(piece.source[t]);
+        sorted.neighbour.push_back(piece.neighbour[t]);
+        sorted.region.push_back(piece.region[t]);
+      }
+  piece = std::move(sorted);
+}
+
+class StrayJoiner {
+ public:
+  explicit StrayJoiner(PlanarPieces& pieces) : mP(pieces), mParts(pieces.pieces.size()) {}
+
+  StrayReport run() {
+    tbb::parallel_for(std::size_t(0), mP.pieces.size(), [&](std::size_t p) { refresh(int(p)); });
+    std::set<int> pending;
+    for (std::size_t p = 0; p < mP.pieces.size(); ++p)
+      if (mParts[p].second > 1) pending.insert(int(p));
+    while (!pending.empty()) {
+      const int p = *pending.begin();
+      pending.erase(pending.begin());
+      const int q = moveOnePart(p);
+      if (q < 0) continue;  // every other part of p is isolated
+      refresh(p), refresh(q);
+      for (int r : {p, q})
+        if (mParts[r].second > 1) pending.insert(r);
+    }
+    // Every part still apart from its piece's largest is isolated (it would have moved).
+    for (const auto& parts : mParts) mReport.isolated += std::size_t(std::max(parts.second - 1, 0));
+    for (auto& piece : mP.pieces) skinFirst(piece);
+    return mReport;
+  }
+
+ private:
+  void refresh(int p) {
+    int count = 0;
+    mParts[p].first = surfaceParts(mP.pieces[p], count);
+    mParts[p].second = count;
+  }
+
+  // Move the first movable non-largest part of @a p; return the receiving piece or -1.
+  int moveOnePart(int p) {
+    PlanarPiece& piece = mP.pieces[p];
+    const auto& part = mParts[p].first;
+    const int count = mParts[p].second;
+    std::vector<double> volume(count, 0);
+    std::vector<std::map<int, double>> shared(count);
+    for (std::size_t t = 0; t < piece.triangles.size(); ++t) {
+      const auto& v = piece.triangles[t];
+      volume[part[t]] += mP.points[v[0]].dot(mP.points[v[1]].cross(mP.points[v[2]]));
+      if (piece.neighbour[t] >= 0)
+        shared[part[t]][piece.neighbour[t]] += triangleArea(mP.points, v);
+    }
+    const int largest = int(std::max_element(volume.begin(), volume.end()) - volume.begin());
+    for (int c = 0; c < count; ++c) {
+      if (c == largest) continue;
+      if (shared[c].empty()) continue;
+      int q = -1;
+      double best = -1;
+      for (const auto& [n, a] : shared[c])
+        if (a > best) best = a, q = n;  // map order: ties go to the lowest piece
+      movePart(p, c, q);
+      ++mReport.joined;
+      return q;
+    }
+    return -1;
+  }
+
+  // Part @a c of piece @a p joins piece @a q: their common interface goes from both; the part's
+  // other interfaces now face q from their neighbours' side.
+  void movePart(int p, int c, int q) {
+    PlanarPiece& from = mP.pieces[p];
+    PlanarPiece& to = mP.pieces[q];
+    const auto part = mParts[p].first;
+    std::set<std::array<int, 3>> glued;
+    std::map<int, std::set<std::array<int, 3>>> retarget;
+    for (std::size_t t = 0; t < from.triangles.size(); ++t) {
+      if (part[t] != c) continue;
+      const int n = from.neighbour[t];
+      if (n == q) {
+        glued.insert(sortedTriple(from.triangles[t]));
+        continue;
+      }
+      if (n >= 0) retarget[n].insert(sortedTriple(from.triangles[t]));
+      to.triangles.push_back(from.triangles[t]);
+      to.source.push_back(from.source[t]);
+      to.neighbour.push_back(n);
+      to.region.push_back(from.region[t]);
+    }
+    filterTriangles(to, [&](std::size_t t) {
+      return !(to.neighbour[t] == p && glued.count(sortedTriple(to.triangles[t])));
+    });
+    filterTriangles(from, [&](std::size_t t) { return part[t] != c; });
+    for (const auto& [n, faces] : retarget) {
+      PlanarPiece& other = mP.pieces[n];
+      for (std::size_t t = 0; t < other.triangles.size(); ++t)
+        if (other.neighbour[t] == p && faces.count(sortedTriple(other.triangles[t])))
+          other.neighbour[t] = q;
+    }
+  }
+
+  PlanarPieces& mP;
+  std::vector<std::pair<std::vector<int>, int>> mParts;  // part per triangle, part count
+  StrayReport mReport;
+};
+
+}  // namespace
+
+StrayReport joinStrayParts(PlanarPieces& pieces) { return StrayJoiner(pieces).run(); }
+
+}  // namespace polyfab::mapping::detail
