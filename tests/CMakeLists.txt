@@ -81,5 +81,6 @@ endif()
 
 # Fuzz regression files are replayed through the fuzz targets' own input code (fuzz/).
 if(TARGET test_vdbcore)
-  target_include_directories(test_vdbcore PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_include_directories(test_vdbcore PRIVATE ${PROJECT_SOURCE_DIR}/fuzz
+                                                 ${PROJECT_SOURCE_DIR}/vdbcore/src)
 endif()

@@ -5,9 +5,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <set>
-#include <tuple>
 
 namespace polyfab::mapping::detail {
 
@@ -17,19 +17,18 @@ namespace {
 // numbered by their first triangle.
 std::vector<int> surfaceParts(const PlanarPiece& piece, int& count) {
   const std::size_t n = piece.triangles.size();
-  std::vector<std::tuple<int, int, int>> edges;
+  std::vector<std::pair<std::uint64_t, int>> edges;  // (undirected edge key, triangle)
   edges.reserve(3 * n);
   for (std::size_t t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) {
-      const int a = piece.triangles[t][k], b = piece.triangles[t][(k + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b), int(t));
+      const auto a = std::uint32_t(piece.triangles[t][k]);
+      const auto b = std::uint32_t(piece.triangles[t][(k + 1) % 3]);
+      edges.emplace_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), int(t));
     }
   std::sort(edges.begin(), edges.end());
   polyfab::detail::UnionFind parts(n);
   for (std::size_t e = 1; e < edges.size(); ++e)
-    if (std::get<0>(edges[e]) == std::get<0>(edges[e - 1]) &&
-        std::get<1>(edges[e]) == std::get<1>(edges[e - 1]))
-      parts.unite(std::get<2>(edges[e]), std::get<2>(edges[e - 1]));
+    if (edges[e].first == edges[e - 1].first) parts.unite(edges[e].second, edges[e - 1].second);
   std::vector<int> part(n), number(n, -1);
   count = 0;
   for (std::size_t t = 0; t < n; ++t) {

@@ -4,6 +4,8 @@
 #include <polyfab/vdbcore/closed_surface.h>
 #include <polyfab/vdbcore/pair.h>
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -58,7 +60,8 @@ std::vector<HalfEdge> sortedHalfEdges(const io::TriMesh& mesh) {
       const int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
       edges.push_back({std::min(a, b), std::max(a, b), int(t), a < b});
     }
-  std::sort(edges.begin(), edges.end());
+  // Keys are unique (the triangle is part of them): the same order for any thread count.
+  tbb::parallel_sort(edges.begin(), edges.end());
   return edges;
 }
 

@@ -15,6 +15,7 @@
 #include <map>
 
 #include "voxel_cleaning.h"
+#include "voxel_fractions.h"
 
 namespace polyfab::vdbcore {
 
@@ -66,29 +67,6 @@ openvdb::FloatGrid::Ptr levelSet(const std::vector<openvdb::Vec3s>& points,
   } catch (const openvdb::Exception& e) {
     throw GeometryError(std::string("OpenVDB meshToLevelSet failed: ") + e.what());
   }
-}
-
-// Inside fraction of every unit cell: the share of its 8^3 voxels with a negative distance. A
-// cell with no leaf node is uniform: the sign of its tile or background value.
-std::vector<float> cellFractions(const openvdb::FloatGrid& grid, const Eigen::Vector3i& dims) {
-  std::vector<float> fraction(std::size_t(dims.prod()), 0.f);
-  tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& r) {
-    auto acc = grid.getConstAccessor();
-    for (int k = r.begin(); k < r.end(); ++k)
-      for (int j = 0; j < dims[1]; ++j)
-        for (int i = 0; i < dims[0]; ++i) {
-          const openvdb::Coord origin(kSub * i, kSub * j, kSub * k);
-          const std::size_t c = (std::size_t(k) * dims[1] + j) * std::size_t(dims[0]) + i;
-          if (const auto* leaf = acc.probeConstLeaf(origin)) {
-            int in = 0;
-            for (auto it = leaf->cbeginValueAll(); it; ++it) in += *it < 0;
-            fraction[c] = float(in) / float(kSub * kSub * kSub);
-          } else {
-            fraction[c] = acc.getValue(origin) < 0 ? 1.f : 0.f;
-          }
-        }
-  });
-  return fraction;
 }
 
 // Compress the unit cells onto the planes where the cell set changes, as a Lattice.
@@ -147,25 +125,13 @@ VoxelPolycube buildVoxelPolycube(const io::TriMesh& model, const VoxelOptions& o
                      "give fewer --cells or a larger --cell-size");
   if (options.progress && !options.progress(0.0, "voxelize")) throw Cancelled();
 
-  // Index space of the level set: voxel (x,y,z) is the fine voxel centred at lattice
-  // ((x,y,z) + 0.5) / 8, so unit cell (i,j,k) is the leaf node at 8 (i,j,k).
-  std::vector<openvdb::Vec3s> points(model.points.size());
-  for (std::size_t v = 0; v < model.points.size(); ++v) {
-    const Eigen::Vector3d x =
-        result.frame.toLattice(model.points[v]) * kSub - Eigen::Vector3d::Constant(0.5);
-    points[v] = openvdb::Vec3s(float(x[0]), float(x[1]), float(x[2]));
-  }
-  std::vector<openvdb::Vec3I> triangles(model.triangles.size());
-  for (std::size_t t = 0; t < model.triangles.size(); ++t)
-    triangles[t] =
-        openvdb::Vec3I(model.triangles[t][0], model.triangles[t][1], model.triangles[t][2]);
-  const auto xform = openvdb::math::Transform::createLinearTransform(1.0);
-  // A narrow band of one voxel is enough: only the sign is used (and it is the cheapest band).
-  const auto grid = levelSet(points, triangles, *xform, 1.0f, options.progress, "voxelize");
+  std::vector<Eigen::Vector3d> lattice(model.points.size());
+  for (std::size_t v = 0; v < model.points.size(); ++v)
+    lattice[v] = result.frame.toLattice(model.points[v]);
 
   detail::CellSet cells;
   cells.dims = result.dims;
-  cells.fraction = cellFractions(*grid, result.dims);
+  cells.fraction = detail::columnFractions(lattice, model.triangles, result.dims);
   cells.in.resize(cells.fraction.size());
   for (std::size_t c = 0; c < cells.in.size(); ++c) cells.in[c] = cells.fraction[c] >= 0.5f;
   const std::vector<std::uint8_t> initial = cells.in;
@@ -273,5 +239,55 @@ io::TriMesh repairSurface(const io::TriMesh& mesh, const RepairOptions& options,
   }
   return repaired;
 }
+
+namespace detail {
+
+namespace {
+
+// Inside fraction of every unit cell: the share of its 8^3 voxels with a negative distance. A
+// cell with no leaf node is uniform: the sign of its tile or background value.
+std::vector<float> leafFractions(const openvdb::FloatGrid& grid, const Eigen::Vector3i& dims) {
+  std::vector<float> fraction(std::size_t(dims.prod()), 0.f);
+  tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& r) {
+    auto acc = grid.getConstAccessor();
+    for (int k = r.begin(); k < r.end(); ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i) {
+          const openvdb::Coord origin(kSub * i, kSub * j, kSub * k);
+          const std::size_t c = (std::size_t(k) * dims[1] + j) * std::size_t(dims[0]) + i;
+          if (const auto* leaf = acc.probeConstLeaf(origin)) {
+            int in = 0;
+            for (auto it = leaf->cbeginValueAll(); it; ++it) in += *it < 0;
+            fraction[c] = float(in) / float(kSub * kSub * kSub);
+          } else {
+            fraction[c] = acc.getValue(origin) < 0 ? 1.f : 0.f;
+          }
+        }
+  });
+  return fraction;
+}
+
+}  // namespace
+
+std::vector<float> levelSetFractions(const std::vector<Eigen::Vector3d>& lattice,
+                                     const std::vector<std::array<int, 3>>& triangles,
+                                     const Eigen::Vector3i& dims) {
+  // Index space of the level set: voxel (x,y,z) is the fine voxel centred at lattice
+  // ((x,y,z) + 0.5) / 8, so unit cell (i,j,k) is the leaf node at 8 (i,j,k).
+  std::vector<openvdb::Vec3s> points(lattice.size());
+  for (std::size_t v = 0; v < lattice.size(); ++v) {
+    const Eigen::Vector3d x = lattice[v] * kSub - Eigen::Vector3d::Constant(0.5);
+    points[v] = openvdb::Vec3s(float(x[0]), float(x[1]), float(x[2]));
+  }
+  std::vector<openvdb::Vec3I> faces(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    faces[t] = openvdb::Vec3I(triangles[t][0], triangles[t][1], triangles[t][2]);
+  const auto xform = openvdb::math::Transform::createLinearTransform(1.0);
+  // A narrow band of one voxel is enough: only the sign is used.
+  const Progress none;
+  return leafFractions(*levelSet(points, faces, *xform, 1.0f, none, "voxelize"), dims);
+}
+
+}  // namespace detail
 
 }  // namespace polyfab::vdbcore

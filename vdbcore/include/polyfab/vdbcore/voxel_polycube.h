@@ -1,7 +1,7 @@
 #pragma once
 /// @file voxel_polycube.h
-/// @brief The polycube of a bare closed mesh: a union of lattice cells chosen from an OpenVDB
-///        level set of the model, in a frame aligned with the model.
+/// @brief The polycube of a bare closed mesh: a union of lattice cells, each in when at least
+///        half of it is inside the model, in a frame aligned with the model.
 
 #include <polyfab/io/mesh.h>
 #include <polyfab/vdbcore/lattice.h>
@@ -83,9 +83,14 @@ VoxelFrame voxelFrame(const io::TriMesh& model, const VoxelOptions& options,
 
 /// @brief Build the voxel polycube of a closed surface.
 ///
-/// The model is turned into the frame (voxelFrame()), made an OpenVDB narrow-band level set with
-/// tools::meshToLevelSet at cellSize / 8 (one cell = one OpenVDB leaf node), and a cell is in
-/// when at least half of its 8^3 voxel samples are inside. The cell set is then cleaned until
+/// The model is turned into the frame (voxelFrame()) and each cell's inside fraction measured by
+/// 8 x 8 columns along z: the inside length of each column in the cell, from the surface's exact
+/// winding number along it (which triangles a column crosses is decided in integers, so a column
+/// through an edge or a vertex crosses exactly one triangle). A cell is in when at least half of
+/// it is inside. (An OpenVDB level set, tools::meshToLevelSet at cellSize / 8, gives the same
+/// fractions to sampling error and is the tests' twin; at a million triangles it is ~40x slower,
+/// as it computes a distance per voxel near every triangle where only the sign is needed.)
+/// The cell set is then cleaned until
 /// stable: cavities and one-cell holes (an empty cell with cells on both sides along two axes) are
 /// filled; every lattice vertex is made well-composed (the in-cells and the out-cells of its 2x2x2
 /// block are each face-connected, which makes the union's boundary a closed 2-manifold): a
