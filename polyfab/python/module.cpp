@@ -31,6 +31,11 @@ struct Keywords {
   std::string interfaces = "smooth";
   int threads = 0;
   std::string skin = "auto";
+  // Bare meshes (decompose_mesh): the voxel polycube.
+  int cells = vdbcore::VoxelOptions{}.cells;
+  double cellSize = 0;
+  std::string align = "auto";
+  bool repair = false;
 
   Options options() const {
     Options o;
@@ -49,6 +54,10 @@ struct Keywords {
         interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
     o.threads = threads;
     o.mapping.skin = mapping::skinModeFromString(skin);
+    o.voxel.cells = cells;
+    o.voxel.cellSize = cellSize;
+    o.voxel.align = vdbcore::alignFromString(align);
+    o.repair = repair;
     return o;
   }
 };
@@ -68,10 +77,14 @@ Keywords keywords(const py::kwargs& kwargs) {
     else if (name == "interfaces") k.interfaces = py::cast<std::string>(value);
     else if (name == "threads") k.threads = py::cast<int>(value);
     else if (name == "skin") k.skin = py::cast<std::string>(value);
+    else if (name == "cells") k.cells = py::cast<int>(value);
+    else if (name == "cell_size") k.cellSize = py::cast<double>(value);
+    else if (name == "align") k.align = py::cast<std::string>(value);
+    else if (name == "repair") k.repair = py::cast<bool>(value);
     else
       throw InputError("", 0, "unknown keyword '" + name + "'",
                        "use cuts, resolution, scale, snap_tolerance, align_tolerance, until, "
-                       "quad_size, interfaces, threads or skin");
+                       "quad_size, interfaces, threads, skin, cells, cell_size, align or repair");
   }
   return k;
 }
@@ -79,7 +92,9 @@ Keywords keywords(const py::kwargs& kwargs) {
 const char* kKeywordDoc =
     "Keywords: cuts ('paper', 'local', 'minimal'), resolution (0 = automatic), scale, "
     "snap_tolerance, align_tolerance, until ('lattice', 'cuboids', 'pieces'), quad_size, "
-    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice').";
+    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice'); "
+    "for bare meshes cells (along the longest side), cell_size (model units, overrides cells), "
+    "align ('auto', 'none'), repair (rebuild a broken surface from a level set).";
 
 /// A copy of @a rows x 3 values as a numpy array of shape (rows, 3).
 template <class T, class RowT>
@@ -125,6 +140,11 @@ std::vector<std::vector<int>> rowsOf(const py::array_t<long long, py::array::for
 Shared run(vdbcore::MeshPair pair, const Options& options) {
   py::gil_scoped_release release;
   return std::make_shared<Result>(polyfab::decompose(std::move(pair), options));
+}
+
+Shared runMesh(io::TriMesh mesh, const Options& options, const std::string& name) {
+  py::gil_scoped_release release;
+  return std::make_shared<Result>(polyfab::decomposeMesh(std::move(mesh), options, name));
 }
 
 /// One piece of a result (keeps the result alive).
@@ -295,6 +315,43 @@ void bind(py::module_& m) {
       py::arg("tets") = py::none(),
       (std::string("Decompose a pair given as arrays: vertices (n, 3) of the model and of its "
                    "polycube, and their shared triangles (m, 3) or tetrahedra (m, 4). ") +
+       kKeywordDoc)
+          .c_str());
+
+  m.def(
+      "decompose_mesh",
+      [](const std::filesystem::path& model, const py::kwargs& kwargs) {
+        const Options o = keywords(kwargs).options();
+        py::gil_scoped_release release;
+        return std::make_shared<Result>(polyfab::decomposeMesh(model, o));
+      },
+      py::arg("model"),
+      (std::string("Decompose a bare closed mesh (OBJ, STL, PLY, OFF, or a tet mesh's boundary) "
+                   "through a voxel polycube polyfab builds itself: flat, exact cuts. ") +
+       kKeywordDoc)
+          .c_str());
+
+  m.def(
+      "decompose_mesh_arrays",
+      [](const py::array_t<double, py::array::forcecast>& vertices,
+         const py::array_t<long long, py::array::forcecast>& triangles,
+         const py::kwargs& kwargs) {
+        const Options o = keywords(kwargs).options();
+        io::TriMesh mesh;
+        mesh.points = points(vertices, "vertices");
+        for (const auto& t : rowsOf(triangles, 3, "triangles")) {
+          for (int v : t)
+            if (std::size_t(v) >= mesh.points.size())
+              throw InputError("", 0,
+                               "triangles use vertex " + std::to_string(v) + " of " +
+                                   std::to_string(mesh.points.size()),
+                               "give 0-based indices into vertices");
+          mesh.triangles.push_back({t[0], t[1], t[2]});
+        }
+        return runMesh(std::move(mesh), o, "arrays");
+      },
+      py::arg("vertices"), py::arg("triangles"),
+      (std::string("Decompose a bare closed mesh given as vertices (n, 3) and triangles (m, 3). ") +
        kKeywordDoc)
           .c_str());
 }

@@ -94,3 +94,59 @@ def test_until_cuboids_has_counts_but_no_pieces(good_u):
     r = polyfab.decompose(*good_u, until="cuboids")
     assert r.counts["pieces"] == 5
     assert r.pieces == []
+
+
+@pytest.fixture(scope="module")
+def torus(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("torus")
+    subprocess.run([CLI, "example", "torus", "-o", str(folder), "-q"], check=True)
+    return str(folder / "torus.obj")
+
+
+def read_obj(path):
+    vertices, triangles = [], []
+    for line in open(path):
+        if line.startswith("v "):
+            vertices.append([float(x) for x in line.split()[1:4]])
+        elif line.startswith("f "):
+            triangles.append([int(x.split("/")[0]) - 1 for x in line.split()[1:4]])
+    return np.array(vertices), np.array(triangles)
+
+
+def test_a_bare_mesh_gives_closed_flat_cut_pieces_whose_volumes_add_up(torus):
+    r = polyfab.decompose_mesh(torus, cells=10, cuts="minimal")
+    assert len(r.pieces) == r.counts["pieces"] > 1
+    assert all(p.is_ball for p in r.pieces)
+    report = json.loads(r.report())
+    assert report["input_kind"] == "bare mesh"
+    assert report["voxel_polycube"]["cells"][0] <= 10
+    assert abs(report["totals"]["volume_error"]) < 1e-9
+    # Every interface triangle lies on one lattice plane, to 1e-9 of a cell.
+    frame = report["voxel_polycube"]
+    rotation, origin = np.array(frame["rotation"]), np.array(frame["origin"])
+    for p in r.pieces:
+        lattice = (p.vertices @ rotation.T - origin) / frame["cell_size"]
+        corners = lattice[p.triangles[p.tags == 1]]  # (k, 3 corners, 3 axes)
+        near = np.abs(corners - np.round(corners)) < 1e-9
+        same = np.abs(corners - corners[:, :1, :]) < 1e-9
+        assert np.all(np.any(np.all(near & same, axis=1), axis=1))
+
+
+def test_bare_arrays_in_give_the_same_pieces_as_the_file(torus):
+    v, t = read_obj(torus)
+    a = polyfab.decompose_mesh_arrays(v, t, cells=8, threads=1)
+    b = polyfab.decompose_mesh(torus, cells=8, threads=2)
+    assert len(a.pieces) == len(b.pieces)
+    for p, q in zip(a.pieces, b.pieces):
+        assert np.array_equal(p.triangles, q.triangles)
+        assert np.allclose(p.vertices, q.vertices, rtol=0, atol=1e-12)
+
+
+def test_bare_mesh_errors_are_polyfab_exceptions(torus):
+    v, t = read_obj(torus)
+    with pytest.raises(polyfab.InputError, match="open"):
+        polyfab.decompose_mesh_arrays(v, t[1:])  # a hole
+    with pytest.raises(polyfab.InputError, match="vertex"):
+        polyfab.decompose_mesh_arrays(v, t + len(v))
+    with pytest.raises(polyfab.InputError, match="cell_size"):
+        polyfab.decompose_mesh(torus, cell_sizes=2.0)

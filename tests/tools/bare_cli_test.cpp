@@ -47,6 +47,23 @@ TEST(BareCli, DecomposesATiltedTorusIntoClosedPieces) {
   EXPECT_TRUE(fs::exists(dir / "out" / "pieces.obj"));
 }
 
+TEST(BareCli, StatsShowTheVoxelCellsNotSnappedPlanes) {
+  TempDir dir;
+  const std::string blob = bareExample(dir, "blob");
+  const CliResult r =
+      runCli({"decompose", blob, "-o", (dir / "out").string(), "--stats", "--cells", "8"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json report = readJson(dir / "out" / "report.json");
+  const auto& v = report["voxel_polycube"];
+  const std::string cells = " | cells " + std::to_string(v["cells"][0].get<int>()) + "x" +
+                            std::to_string(v["cells"][1].get<int>()) + "x" +
+                            std::to_string(v["cells"][2].get<int>()) + ", " +
+                            std::to_string(v["polycube_cells"].get<std::size_t>()) +
+                            " in the polycube | cut planes";
+  EXPECT_NE(r.out.find(cells), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("planes x 0 y 0 z 0"), std::string::npos) << r.out;
+}
+
 TEST(BareCli, SameBytesForAnyThreadCountAndEveryCutMode) {
   TempDir dir;
   const std::string blob = bareExample(dir, "blob:4");

@@ -111,8 +111,15 @@ void printStats(const Result& r, const std::string& reportText) {
   const auto& d = r.decomposition;
   const auto& s = r.polycube;
   std::cout << "pieces " << d.cuboids.size() << " surface " << d.surfaceCount() << " internal "
-            << d.internalCount() << " | planes x " << s.planes[0].size() << " y "
-            << s.planes[1].size() << " z " << s.planes[2].size() << " | cut planes x "
+            << d.internalCount();
+  // A bare mesh has no snapped polycube planes: its polycube is the voxel cells.
+  if (r.bare)
+    std::cout << " | cells " << r.voxels.dims[0] << "x" << r.voxels.dims[1] << "x"
+              << r.voxels.dims[2] << ", " << r.voxels.cellCount << " in the polycube";
+  else
+    std::cout << " | planes x " << s.planes[0].size() << " y " << s.planes[1].size() << " z "
+              << s.planes[2].size();
+  std::cout << " | cut planes x "
             << d.cutPlanes[0].size() << " y " << d.cutPlanes[1].size() << " z "
             << d.cutPlanes[2].size() << " | resolution " << s.resolution << " |";
   const auto report = nlohmann::ordered_json::parse(reportText);
