@@ -124,7 +124,11 @@ class BlockClipper {
       : mPoints(points), mEdges(edges), mPlanes(planes) {}
 
   std::vector<Eigen::Vector3d> local;
-  std::vector<Polygon> fragments;
+  // Fragments, flattened as in ClipResult (vertices as point refs).
+  std::vector<std::size_t> fragmentStart{0};
+  std::vector<int> fragmentVertices;
+  std::vector<std::int8_t> fragmentAxis;
+  std::vector<int> fragmentPlane;
   std::vector<int> fragmentTriangle;
   std::size_t clipped = 0;
 
@@ -199,6 +203,24 @@ void BlockClipper::split(const Polygon& poly, int axis, int plane, Polygon& belo
 }
 
 void BlockClipper::clipTriangle(const std::array<int, 3>& t, int index) {
+  // Most triangles of a fine mesh cross no plane: one fragment, the triangle itself.
+  bool uncut = true;
+  for (int axis = 0; axis < 3 && uncut; ++axis) {
+    const double a = mPoints[t[0]][axis], b = mPoints[t[1]][axis], c = mPoints[t[2]][axis];
+    const auto [first, last] =
+        planesBetween(mPlanes[axis], std::min({a, b, c}), std::max({a, b, c}));
+    uncut = first == last;
+  }
+  if (uncut) {
+    for (int v : t) {
+      fragmentVertices.push_back(v);
+      fragmentAxis.push_back(-1);
+      fragmentPlane.push_back(-1);
+    }
+    fragmentStart.push_back(fragmentVertices.size());
+    fragmentTriangle.push_back(index);
+    return;
+  }
   mCache.clear();
   Polygon tri;
   for (int k = 0; k < 3; ++k) {
@@ -227,8 +249,13 @@ void BlockClipper::clipTriangle(const std::array<int, 3>& t, int index) {
     std::swap(current, next);
   }
   clipped += crossed;
-  for (Polygon& p : current) {
-    fragments.push_back(std::move(p));
+  for (const Polygon& p : current) {
+    for (std::size_t k = 0; k < p.v.size(); ++k) {
+      fragmentVertices.push_back(p.v[k]);
+      fragmentAxis.push_back(p.e[k].axis);
+      fragmentPlane.push_back(p.e[k].plane);
+    }
+    fragmentStart.push_back(fragmentVertices.size());
     fragmentTriangle.push_back(index);
   }
 }
@@ -257,16 +284,16 @@ ClipResult clipByPlanes(const std::vector<Eigen::Vector3d>& points,
     const int base = int(result.points.size());
     result.points.insert(result.points.end(), clipper->local.begin(), clipper->local.end());
     auto global = [base](int ref) { return ref >= 0 ? ref : base + (-ref - 1); };
-    for (std::size_t f = 0; f < clipper->fragments.size(); ++f) {
-      const Polygon& p = clipper->fragments[f];
-      for (std::size_t k = 0; k < p.v.size(); ++k) {
-        result.vertices.push_back(global(p.v[k]));
-        result.cutAxis.push_back(p.e[k].axis);
-        result.cutPlane.push_back(p.e[k].plane);
-      }
-      result.start.push_back(result.vertices.size());
-      result.triangle.push_back(clipper->fragmentTriangle[f]);
-    }
+    const std::size_t offset = result.vertices.size();
+    for (int ref : clipper->fragmentVertices) result.vertices.push_back(global(ref));
+    result.cutAxis.insert(result.cutAxis.end(), clipper->fragmentAxis.begin(),
+                          clipper->fragmentAxis.end());
+    result.cutPlane.insert(result.cutPlane.end(), clipper->fragmentPlane.begin(),
+                           clipper->fragmentPlane.end());
+    for (std::size_t f = 1; f < clipper->fragmentStart.size(); ++f)
+      result.start.push_back(offset + clipper->fragmentStart[f]);
+    result.triangle.insert(result.triangle.end(), clipper->fragmentTriangle.begin(),
+                           clipper->fragmentTriangle.end());
     result.clippedTriangles += clipper->clipped;
     clipper.reset();
   }

@@ -2,10 +2,10 @@
 #include "planar_stray.h"
 
 #include <polyfab/detail/union_find.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <map>
 #include <set>
 
@@ -13,22 +13,19 @@ namespace polyfab::mapping::detail {
 
 namespace {
 
-// Connected parts of one piece's triangles over shared edges: a part id per triangle, parts
-// numbered by their first triangle.
-std::vector<int> surfaceParts(const PlanarPiece& piece, int& count) {
+// Connected parts of one piece's triangles over shared vertices: a part id per triangle, parts
+// numbered by their first triangle. @a owner (one slot per point, all -1) is scratch space, left
+// all -1 again.
+std::vector<int> surfaceParts(const PlanarPiece& piece, std::vector<int>& owner, int& count) {
   const std::size_t n = piece.triangles.size();
-  std::vector<std::pair<std::uint64_t, int>> edges;  // (undirected edge key, triangle)
-  edges.reserve(3 * n);
-  for (std::size_t t = 0; t < n; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const auto a = std::uint32_t(piece.triangles[t][k]);
-      const auto b = std::uint32_t(piece.triangles[t][(k + 1) % 3]);
-      edges.emplace_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), int(t));
-    }
-  std::sort(edges.begin(), edges.end());
   polyfab::detail::UnionFind parts(n);
-  for (std::size_t e = 1; e < edges.size(); ++e)
-    if (edges[e].first == edges[e - 1].first) parts.unite(edges[e].second, edges[e - 1].second);
+  for (std::size_t t = 0; t < n; ++t)
+    for (int v : piece.triangles[t]) {
+      if (owner[v] < 0) owner[v] = int(t);
+      else parts.unite(int(t), owner[v]);
+    }
+  for (const auto& t : piece.triangles)
+    for (int v : t) owner[v] = -1;
   std::vector<int> part(n), number(n, -1);
   count = 0;
   for (std::size_t t = 0; t < n; ++t) {
@@ -86,7 +83,9 @@ class StrayJoiner {
   explicit StrayJoiner(PlanarPieces& pieces) : mP(pieces), mParts(pieces.pieces.size()) {}
 
   StrayReport run() {
-    tbb::parallel_for(std::size_t(0), mP.pieces.size(), [&](std::size_t p) { refresh(int(p)); });
+    tbb::parallel_for(std::size_t(0), mP.pieces.size(), [&](std::size_t p) {
+      refresh(int(p), mOwners.local());
+    });
     std::set<int> pending;
     for (std::size_t p = 0; p < mP.pieces.size(); ++p)
       if (mParts[p].second > 1) pending.insert(int(p));
@@ -95,7 +94,7 @@ class StrayJoiner {
       pending.erase(pending.begin());
       const int q = moveOnePart(p);
       if (q < 0) continue;  // every other part of p is isolated
-      refresh(p), refresh(q);
+      refresh(p, mOwners.local()), refresh(q, mOwners.local());
       for (int r : {p, q})
         if (mParts[r].second > 1) pending.insert(r);
     }
@@ -106,9 +105,10 @@ class StrayJoiner {
   }
 
  private:
-  void refresh(int p) {
+  void refresh(int p, std::vector<int>& owner) {
+    if (owner.size() != mP.points.size()) owner.assign(mP.points.size(), -1);
     int count = 0;
-    mParts[p].first = surfaceParts(mP.pieces[p], count);
+    mParts[p].first = surfaceParts(mP.pieces[p], owner, count);
     mParts[p].second = count;
   }
 
@@ -176,6 +176,7 @@ class StrayJoiner {
   PlanarPieces& mP;
   std::vector<std::pair<std::vector<int>, int>> mParts;  // part per triangle, part count
   StrayReport mReport;
+  tbb::enumerable_thread_specific<std::vector<int>> mOwners;  // surfaceParts() scratch
 };
 
 }  // namespace

@@ -76,9 +76,10 @@ void checkEdges(const io::TriMesh& mesh, const std::string& name, detail::UnionF
     std::size_t j = i;
     while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
     const HalfEdge& e = edges[i];
-    const std::string where = edgeText(e) + " of triangle " + std::to_string(e.tri + 1);
-    if (j - i == 1)
-      throw InputError(name, 0, "the surface is open: " + where + " has no neighbour (a hole)",
+    if (j - i == 1)  // (the message is built only here: this loop runs once per edge)
+      throw InputError(name, 0,
+                       "the surface is open: " + edgeText(e) + " of triangle " +
+                           std::to_string(e.tri + 1) + " has no neighbour (a hole)",
                        kRepairHint);
     if (j - i > 2)
       throw InputError(name, 0,
