@@ -88,7 +88,7 @@ VoxelFrame voxelFrame(const io::TriMesh& model, const VoxelOptions& options,
 /// winding number along it (which triangles a column crosses is decided in integers, so a column
 /// through an edge or a vertex crosses exactly one triangle). A cell is in when at least half of
 /// it is inside. (An OpenVDB level set, tools::meshToLevelSet at cellSize / 8, gives the same
-/// fractions to sampling error and is the tests' twin; at a million triangles it is ~40x slower,
+/// fractions to sampling error and is the tests' twin; at a million triangles it is 25-40x slower,
 /// as it computes a distance per voxel near every triangle where only the sign is needed.)
 /// The cell set is then cleaned until
 /// stable: cavities and one-cell holes (an empty cell with cells on both sides along two axes) are
