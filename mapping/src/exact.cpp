@@ -1,7 +1,7 @@
-#include <polyfab/io/enum_names.h>
-#include <polyfab/mapping/checks.h>
 #include <polyfab/detail/union_find.h>
+#include <polyfab/io/enum_names.h>
 #include <polyfab/io/error.h>
+#include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/exact.h>
 
 #include <Eigen/Geometry>
@@ -12,6 +12,7 @@
 #include "clip.h"
 #include "exact_interfaces.h"
 #include "piece_common.h"
+#include "untangle.h"
 
 namespace polyfab::mapping {
 
@@ -83,10 +84,10 @@ Vector3d centroid(const std::vector<int>& polygon, const std::vector<ClipVertex>
 
 // Inward direction of a boundary triangle: axis and sign of its outward normal (sign 0 when
 // the triangle has no area).
-std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube, int t) {
+std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube,
+                                const std::vector<Vector3d>& points, int t) {
   const auto& tri = polycube.triangles[t];
-  const Vector3d n = (polycube.points[tri[1]] - polycube.points[tri[0]])
-                         .cross(polycube.points[tri[2]] - polycube.points[tri[0]]);
+  const Vector3d n = (points[tri[1]] - points[tri[0]]).cross(points[tri[2]] - points[tri[0]]);
   int axis = 0;
   if (polycube.trianglePlane[t] >= 0) {
     axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
@@ -98,8 +99,9 @@ std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube, int t)
 
 // The piece of the cell just inside the surface at a skin fragment (-1 when it is outside).
 int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
-              const vdbcore::SnappedPolycube& polycube, const CellPieces& cells) {
-  const auto [axis, side] = outwardAxis(polycube, f.element);
+              const vdbcore::SnappedPolycube& polycube, const std::vector<Vector3d>& points,
+              const CellPieces& cells) {
+  const auto [axis, side] = outwardAxis(polycube, points, f.element);
   const Vector3d c = centroid(f.polygon, vertices);
   Eigen::Vector3i cell;
   for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
@@ -170,11 +172,16 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   std::array<std::vector<double>, 3> planes;
   for (int a = 0; a < 3; ++a)
     planes[a].assign(decomposition.cutPlanes[a].begin(), decomposition.cutPlanes[a].end());
-  detail::PlaneClipper clipper(polycube.points, planes);
+  // The polycube with the elements snapping turned over turned back (same planes and cells).
+  detail::Untangled untangled = detail::untangle(pair, polycube);
+  detail::PlaneClipper clipper(untangled.points, planes);
 
   Pieces pieces;
   pieces.mirrored = pair.report.modelMirrored;
   pieces.skin = SkinMode::Exact;
+  pieces.exact.turnedElements = untangled.turnedBefore;
+  pieces.exact.turnedAfterUntangling = untangled.turnedAfter;
+  pieces.exact.untangledVertices = untangled.movedVertices;
   pieces.pieces.resize(groups.size());
   for (std::size_t p = 0; p < groups.size(); ++p) {
     pieces.pieces[p].id = int(p);
@@ -204,7 +211,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
     clipper.clipTriangle(int(t), polycube.triangles[t], frags);
   std::vector<int> skinPieces(frags.size());
   for (std::size_t f = 0; f < frags.size(); ++f)
-    skinPieces[f] = skinPiece(frags[f], clipper.vertices(), polycube, cells);
+    skinPieces[f] = skinPiece(frags[f], clipper.vertices(), polycube, untangled.points, cells);
   labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled);
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);

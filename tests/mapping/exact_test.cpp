@@ -195,8 +195,9 @@ TEST(ExactReal, CherchiBunny) {
 TEST(ExactReal, CherchiHand) {
   realPair("cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh", true);
 }
-TEST(ExactReal, KittyTetReportsInvertedTets) {
-  realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", false);
+// 26 polycube tets snapping turned over; untangled, every piece closes.
+TEST(ExactReal, KittyTetClosesOnceUntangled) {
+  realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", true);
 }
 TEST(ExactReal, KittySurface) {
   realPair("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj", false);
@@ -280,6 +281,66 @@ TEST(ExactAuto, FallsBackToTheLatticeWhenExactPiecesDoNotClose) {
   EXPECT_EQ(chosen.skin, mapping::SkinMode::Lattice);
   EXPECT_NE(chosen.skinFallback.find("not closed balls"), std::string::npos) << chosen.skinFallback;
   for (const auto& check : mapping::checkPieces(chosen)) EXPECT_TRUE(check.isBall());
+}
+
+}  // namespace
+
+namespace {
+
+// Snapping turns polycube elements over (tests/data/repair: a folded and an inverted tet
+// pair); the exact mapping moves the vertices back within their planes and every piece closes.
+TEST(ExactUntangle, RepairPairsClose) {
+  for (const std::string name : {"folded", "inverted"}) {
+    SCOPED_TRACE(name);
+    vdb::MeshPair pair = vdb::loadPair(polyfab::test::testData("repair/" + name + "_model.vtk"),
+                                       polyfab::test::testData("repair/" + name + "_polycube.vtk"));
+    const ExactRun r = run(std::move(pair), sweep::CutMode::Paper, 0);
+    EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+    EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+    EXPECT_GT(r.pieces.exact.untangledVertices, 0u);
+    EXPECT_EQ(r.pieces.exact.invertedTets, 0u);
+    expectExact(r);
+  }
+}
+
+// A surface pair whose snapped polycube has a face vertex pushed across its neighbours within
+// its plane, as snapping does near polycube edges of real data (the pair's own polycube, and so
+// its charts, stay clean). Untangled, the pieces close and the skin is still exactly the model.
+TEST(ExactUntangle, FoldedSurfaceTriangleIsTurnedBack) {
+  ExactRun r;
+  r.pair = perturbedExample("l", false, 5);
+  r.polycube = vdb::snapPolycube(r.pair, [] {
+    vdb::SnapOptions so;
+    so.scale = 1;
+    return so;
+  }());
+  auto& P = r.polycube.points;
+  std::vector<std::set<int>> planes(P.size()), ring(P.size());
+  for (std::size_t t = 0; t < r.polycube.triangles.size(); ++t) {
+    const auto& f = r.polycube.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      planes[f[k]].insert(r.polycube.trianglePlane[t]);
+      ring[f[k]].insert(f[(k + 1) % 3]);
+    }
+  }
+  // The first vertex inside a face, moved in its plane past its farthest neighbour.
+  int moved = -1;
+  for (std::size_t v = 0; v < P.size() && moved < 0; ++v)
+    if (planes[v].size() == 1 && ring[v].size() >= 4) moved = int(v);
+  ASSERT_GE(moved, 0);
+  const int axis = vdb::facePlaneAxis(*planes[moved].begin());
+  int far = *ring[moved].begin();
+  for (int u : ring[moved])
+    if ((P[u] - P[moved]).norm() > (P[far] - P[moved]).norm()) far = u;
+  Vector3d target = P[moved] + 1.5 * (P[far] - P[moved]);
+  target[axis] = P[moved][axis];
+  P[moved] = target;
+  r.lattice = vdb::rasterize(r.polycube);
+  r.decomposition = sweep::decompose(r.lattice, {});
+  r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
+  EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+  EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+  expectExact(r);
 }
 
 }  // namespace

@@ -82,6 +82,10 @@ struct ExactStats {
   /// Surface pairs: triangulations refused because the cut curve crossed a cut line (each
   /// retried once without the cut lines, which then crack; twice = no interface there).
   std::size_t failedPlanes = 0;
+  /// Polycube charted triangles and tets turned over (or flat) by snapping, before and after
+  /// the exact mapping moved vertices within their planes to turn them back (untangle.h).
+  std::size_t turnedElements = 0, turnedAfterUntangling = 0;
+  std::size_t untangledVertices = 0;  ///< polycube vertices it moved
 };
 
 /// @brief All pieces over one shared vertex array: a lattice vertex used by several pieces has one

@@ -1,0 +1,275 @@
+// CGAL's exact linear programming solver is included here only (slow headers).
+#include "untangle.h"
+
+#include <CGAL/Gmpzf.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace polyfab::mapping::detail {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// A charted boundary triangle (n = 3: its normal's component along axis must have sign want)
+// or a tet (n = 4: positive volume).
+struct Element {
+  std::array<int, 4> v{{-1, -1, -1, -1}};
+  int n = 0;
+  int axis = -1;
+  int want = 1;
+};
+
+// The element's measure as an affine function of the position of its vertex in @a slot:
+// value f at the current points and gradient g (want-adjusted: positive = facing its way).
+void linearize(const Element& e, int slot, const std::vector<Vector3d>& P, double& f, Vector3d& g) {
+  if (e.n == 3) {
+    const Vector3d& p = P[e.v[slot]];
+    const Vector3d& q1 = P[e.v[(slot + 1) % 3]];
+    const Vector3d& q2 = P[e.v[(slot + 2) % 3]];
+    // n = (q1 - p) x (q2 - p) = q1 x q2 + p x (q1 - q2)
+    const int a = e.axis, b = (a + 1) % 3, c = (a + 2) % 3;
+    const Vector3d d = q1 - q2;
+    f = e.want * (q1.cross(q2)[a] + p.cross(d)[a]);
+    g = Vector3d::Zero();
+    g[b] = e.want * d[c];
+    g[c] = -e.want * d[b];
+    return;
+  }
+  // Even permutations putting the slot first keep the orientation.
+  static const int kOrder[4][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
+  const Vector3d& p = P[e.v[kOrder[slot][0]]];
+  const Vector3d& q1 = P[e.v[kOrder[slot][1]]];
+  const Vector3d& q2 = P[e.v[kOrder[slot][2]]];
+  const Vector3d& q3 = P[e.v[kOrder[slot][3]]];
+  const Vector3d N = (q2 - q1).cross(q3 - q1);  // volume = (q1 - p) . N
+  f = (q1 - p).dot(N);
+  g = -N;
+}
+
+double measure(const Element& e, const std::vector<Vector3d>& P) {
+  double f;
+  Vector3d g;
+  linearize(e, 0, P, f, g);
+  return f;
+}
+
+class Untangler {
+ public:
+  Untangler(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
+      : mPoints(polycube.points),
+        mFree(polycube.points.size(), {{true, true, true}}),
+        mIncident(polycube.points.size()),
+        mNeighbours(polycube.points.size()) {
+    const auto& O = pair.polycubePoints;
+    for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
+      const auto& tri = polycube.triangles[t];
+      for (int k = 0; k < 3; ++k) link(tri[k], tri[(k + 1) % 3]);
+      if (polycube.trianglePlane[t] < 0) continue;
+      Element e;
+      e.n = 3;
+      e.axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
+      const Vector3d on = (O[tri[1]] - O[tri[0]]).cross(O[tri[2]] - O[tri[0]]);
+      e.want = on[e.axis] < 0 ? -1 : 1;
+      e.v = {tri[0], tri[1], tri[2], -1};
+      add(e);
+    }
+    // Boundary vertices move within their planes only (those of unaligned triangles only, on
+    // no plane, count in no cell and move freely).
+    for (const Element& e : mElements)
+      for (int k = 0; k < 3; ++k) mFree[e.v[k]][e.axis] = false;
+    for (const auto& tet : pair.tets) {
+      Element e;
+      e.n = 4;
+      e.v = tet;
+      add(e);
+      for (int i = 0; i < 4; ++i)
+        for (int k = i + 1; k < 4; ++k) link(tet[i], tet[k]);
+    }
+    for (auto& n : mNeighbours) {
+      std::sort(n.begin(), n.end());
+      n.erase(std::unique(n.begin(), n.end()), n.end());
+    }
+  }
+
+  /// The linear programs, with and without a relaxation first; the variant leaving fewer
+  /// turned elements wins (the one without relaxation on a tie).
+  Untangled run() {
+    const std::vector<Vector3d> snapped = mPoints;
+    const std::size_t before = countTurned();
+    if (before == 0) return result(snapped, before);
+    sweep();
+    Untangled best = result(snapped, before);
+    mPoints = snapped;
+    relax();
+    sweep();
+    Untangled relaxed = result(snapped, before);
+    return relaxed.turnedAfter < best.turnedAfter ? relaxed : best;
+  }
+
+ private:
+  void link(int a, int b) {
+    mNeighbours[a].push_back(b);
+    mNeighbours[b].push_back(a);
+  }
+
+  void add(const Element& e) {
+    const int id = int(mElements.size());
+    mElements.push_back(e);
+    for (int k = 0; k < e.n; ++k) mIncident[e.v[k]].push_back({id, k});
+  }
+
+  Untangled result(const std::vector<Vector3d>& snapped, std::size_t before) const {
+    Untangled out;
+    out.turnedBefore = before;
+    out.turnedAfter = countTurned();
+    for (std::size_t v = 0; v < mPoints.size(); ++v) out.movedVertices += mPoints[v] != snapped[v];
+    out.points = mPoints;
+    return out;
+  }
+
+  // Linear programs in vertex order over the vertices of turned elements, until none moves.
+  void sweep() {
+    for (int pass = 0; pass < 32; ++pass) {
+      std::size_t moved = 0;
+      for (int v : turnedVertices())
+        if (!allFacing(v) && relocate(v)) ++moved;
+      if (moved == 0) break;
+    }
+  }
+
+  std::vector<int> turnedVertices() const {
+    std::vector<int> out;
+    for (const Element& e : mElements)
+      if (!(measure(e, mPoints) > 0))
+        for (int k = 0; k < e.n; ++k) out.push_back(e.v[k]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // Jacobi smoothing of the free coordinates of the vertices of turned elements and their
+  // neighbours (the folds along polycube edges of real data are many vertices wide), 200
+  // rounds or until nothing is turned.
+  void relax() {
+    for (int round = 0; round < 200; ++round) {
+      std::vector<std::uint8_t> region(mPoints.size(), 0);
+      const std::vector<int> turned = turnedVertices();
+      if (turned.empty()) break;
+      for (int v : turned) {
+        region[v] = 1;
+        for (int u : mNeighbours[v]) region[u] = 1;
+      }
+      std::vector<Vector3d> next = mPoints;
+      for (std::size_t v = 0; v < mPoints.size(); ++v) {
+        if (!region[v] || mNeighbours[v].empty()) continue;
+        Vector3d sum = Vector3d::Zero();
+        for (int u : mNeighbours[v]) sum += mPoints[u];
+        for (int a = 0; a < 3; ++a)
+          if (mFree[v][a]) next[v][a] = sum[a] / double(mNeighbours[v].size());
+      }
+      if (next == mPoints) break;
+      mPoints = std::move(next);
+    }
+  }
+
+  std::size_t countTurned() const {
+    std::size_t n = 0;
+    for (const Element& e : mElements) n += !(measure(e, mPoints) > 0);
+    return n;
+  }
+
+  bool allFacing(int v) const {
+    for (const auto& [id, slot] : mIncident[v])
+      if (!(measure(mElements[id], mPoints) > 0)) return false;
+    return true;
+  }
+
+  // Maximise the smallest margin f_e / |g_e| over v's elements, v in its neighbours' box.
+  bool relocate(int v);
+
+  std::vector<Vector3d> mPoints;
+  std::vector<std::array<bool, 3>> mFree;
+  std::vector<std::vector<std::pair<int, int>>> mIncident;  // (element, slot)
+  std::vector<Element> mElements;
+  std::vector<std::vector<int>> mNeighbours;  // through edges of triangles and tets
+};
+
+bool Untangler::relocate(int v) {
+  std::array<int, 3> axes{};
+  int d = 0;
+  for (int a = 0; a < 3; ++a)
+    if (mFree[v][a]) axes[d++] = a;
+  if (d == 0 || mIncident[v].empty()) return false;
+  Vector3d lo = mPoints[v], hi = lo;
+  for (const auto& [id, slot] : mIncident[v])
+    for (int k = 0; k < mElements[id].n; ++k) {
+      lo = lo.cwiseMin(mPoints[mElements[id].v[k]]);
+      hi = hi.cwiseMax(mPoints[mElements[id].v[k]]);
+    }
+  // Variables: y_i = x[axes[i]] - lo (in [0, hi - lo]), then the margin t (at most the box).
+  using Program = CGAL::Quadratic_program<double>;
+  Program lp(CGAL::LARGER, true, 0, true, 0);
+  double extent = 0;
+  for (int i = 0; i < d; ++i) {
+    lp.set_u(i, true, hi[axes[i]] - lo[axes[i]]);
+    extent = std::max(extent, hi[axes[i]] - lo[axes[i]]);
+  }
+  if (!(extent > 0)) return false;
+  lp.set_l(d, false);
+  lp.set_u(d, true, extent);
+  lp.set_c(d, -1);
+  int row = 0, turned = 0;
+  double worst = extent;                     // smallest margin of the turned elements now
+  std::vector<std::pair<int, double>> keep;  // good elements and the value they must keep
+  for (const auto& [id, slot] : mIncident[v]) {
+    double f;
+    Vector3d g;
+    linearize(mElements[id], slot, mPoints, f, g);
+    double norm = 0, shift = f;
+    for (int i = 0; i < d; ++i) {
+      norm += g[axes[i]] * g[axes[i]];
+      shift += g[axes[i]] * (lo[axes[i]] - mPoints[v][axes[i]]);
+    }
+    if (!(norm > 0)) continue;  // not v's to turn
+    for (int i = 0; i < d; ++i) lp.set_a(i, row, g[axes[i]]);
+    if (f > 0) {
+      // A good element keeps at least half its value.
+      lp.set_b(row, 0.5 * f - shift);
+      keep.push_back({id, 0});
+    } else {
+      lp.set_a(d, row, -std::sqrt(norm));
+      lp.set_b(row, -shift);
+      worst = std::min(worst, f / std::sqrt(norm));
+      ++turned;
+    }
+    ++row;
+  }
+  if (turned == 0) return false;
+  const auto solution = CGAL::solve_linear_program(lp, CGAL::Gmpzf());
+  if (!solution.is_optimal()) return false;
+  std::vector<double> y;
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it)
+    y.push_back(CGAL::to_double(*it));
+  if (!(y[d] > worst)) return false;
+  const Vector3d before = mPoints[v];
+  for (int i = 0; i < d; ++i) mPoints[v][axes[i]] = lo[axes[i]] + y[i];
+  bool ok = true;
+  for (const auto& [id, unused] : keep) ok &= measure(mElements[id], mPoints) > 0;
+  if (ok) return true;
+  mPoints[v] = before;
+  return false;
+}
+
+}  // namespace
+
+Untangled untangle(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
+  return Untangler(pair, polycube).run();
+}
+
+}  // namespace polyfab::mapping::detail

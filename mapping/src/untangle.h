@@ -1,0 +1,42 @@
+#pragma once
+/// @file untangle.h
+/// @brief Turn polycube elements that snapping turned over back (private to the mapping module).
+///
+/// Snapping puts every boundary vertex on its charts' planes and leaves its other coordinates
+/// where they were; near polycube edges and corners of real data that turns small triangles
+/// over inside their plane (and tets with them), so the snapped surface folds onto itself and
+/// no longer bounds its cells once. The exact mapping only needs a polycube with the pair's
+/// connectivity and every vertex on its planes (the skin is mapped by each triangle's own
+/// barycentrics, so it stays the model surface wherever the vertices go), so the folded
+/// vertices may move:
+///
+///   Untangled u = untangle(pair, polycube);   // u.points: polycube.points, some vertices moved
+///
+/// A vertex of a turned element moves only along its free coordinates (boundary vertices
+/// within their planes, so the planes and the chain of every chart, hence the lattice's cells,
+/// stay as they were; interior vertices of volume pairs anywhere) to the position that maximises
+/// the smallest distance margin of all its charted triangles and tets (a linear program, CGAL's
+/// exact solver), within its neighbourhood's box; it moves only when every one of them then
+/// faces its way. Sweeps in vertex order until nothing turned is left or nothing moves.
+/// Deterministic; vertices of unaligned triangles (in no chart) stay.
+
+#include <polyfab/vdbcore/pair.h>
+#include <polyfab/vdbcore/snap.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace polyfab::mapping::detail {
+
+struct Untangled {
+  std::vector<Eigen::Vector3d> points;  ///< lattice coordinates
+  std::size_t turnedBefore = 0;         ///< charted triangles and tets turned over (or flat)
+  std::size_t turnedAfter = 0;
+  std::size_t movedVertices = 0;
+};
+
+/// @brief The snapped polycube's points with turned elements untangled where a vertex move can.
+Untangled untangle(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube);
+
+}  // namespace polyfab::mapping::detail
