@@ -290,10 +290,9 @@ const io::EnumName<SkinMode> kSkinModes[] = {
 
 /// Why exact pieces cannot stand (empty when they can): pieces that are not closed balls, or
 /// fragments and planes the exact mapping could not place.
-std::string exactDefects(const Pieces& pieces) {
+std::string exactDefects(const Pieces& pieces, const std::vector<PieceCheck>& checks) {
   std::size_t open = 0;
   int first = -1;
-  const std::vector<PieceCheck> checks = checkPieces(pieces);
   for (std::size_t i = 0; i < checks.size(); ++i)
     if (!checks[i].isBall()) {
       if (open++ == 0) first = pieces.pieces[i].id;
@@ -317,7 +316,9 @@ SkinMode skinModeFromString(const std::string& name) {
 
 Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
-               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options) {
+               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options,
+               std::vector<PieceCheck>* checks) {
+  if (checks) checks->clear();
   if (options.skin == SkinMode::Lattice)
     return mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   ExactOptions exact;
@@ -326,8 +327,12 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   exact.progress = options.progress;
   Pieces pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
   if (options.skin == SkinMode::Exact) return pieces;
-  const std::string why = exactDefects(pieces);
-  if (why.empty()) return pieces;
+  std::vector<PieceCheck> found = checkPieces(pieces);
+  const std::string why = exactDefects(pieces, found);
+  if (why.empty()) {
+    if (checks) *checks = std::move(found);
+    return pieces;
+  }
   Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   resampled.skinFallback = why;
   return resampled;

@@ -87,9 +87,12 @@ Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
   return p;
 }
 
-void checkPieces(Result& r, const Options& o) {
+/// @param known checks the mapping made already (one per piece), else empty
+void checkPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> known) {
   if (!o.checks) return;
-  const auto checks = timed(r, "checks", [&] { return mapping::checkPieces(r.mapped); });
+  const auto checks = known.size() == r.mapped.pieces.size()
+                          ? std::move(known)
+                          : timed(r, "checks", [&] { return mapping::checkPieces(r.mapped); });
   for (std::size_t i = 0; i < r.pieces.size(); ++i) {
     r.pieces[i].check = checks[i];
     if (!checks[i].isBall())
@@ -99,10 +102,10 @@ void checkPieces(Result& r, const Options& o) {
 }
 
 /// Each mapped piece as its own mesh, checked, then the print plan where one is asked for.
-void finishPieces(Result& r, const Options& o) {
+void finishPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> checks = {}) {
   r.pieces.resize(r.mapped.pieces.size());
   for (std::size_t i = 0; i < r.pieces.size(); ++i) r.pieces[i] = compactPiece(r.mapped, i);
-  checkPieces(r, o);
+  checkPieces(r, o, std::move(checks));
   r.reached = Stage::Pieces;
   if (o.print)
     r.plan = timed(r, "plan",
@@ -141,14 +144,16 @@ void runStages(Result& r, const Options& o) {
 
   mapping::MappingOptions mapOptions = o.mapping;
   mapOptions.progress = o.progress;
+  std::vector<mapping::PieceCheck> checks;  // made by skin auto, so not made twice
   r.mapped = timed(r, "mapping", [&] {
-    return mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, mapOptions);
+    return mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, mapOptions,
+                            &checks);
   });
   if (!r.mapped.skinFallback.empty())
     r.warnings.push_back("exact skin: " + r.mapped.skinFallback +
                          "; the pieces are the lattice resampling instead (skin auto); give "
                          "skin exact to keep the exact pieces anyway");
-  finishPieces(r, o);
+  finishPieces(r, o, std::move(checks));
 }
 
 // The model as a pair over itself: its triangles, and in polycube space its lattice coordinates.

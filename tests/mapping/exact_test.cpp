@@ -253,9 +253,23 @@ namespace {
 // saying why, where they do not (huang2014 kitty: the cut curve crosses itself on two planes).
 TEST(ExactAuto, KeepsExactPiecesThatClose) {
   const ExactRun r = run(perturbedExample("l", true, 1), sweep::CutMode::Paper, 1);
-  const Pieces p = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {});
+  std::vector<mapping::PieceCheck> checks{mapping::PieceCheck()};
+  const Pieces p =
+      mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {}, &checks);
   EXPECT_EQ(p.skin, mapping::SkinMode::Exact);
   EXPECT_TRUE(p.skinFallback.empty()) << p.skinFallback;
+  // The checks auto made are handed back (the facade does not check again), and are the checks.
+  const auto again = mapping::checkPieces(p);
+  ASSERT_EQ(checks.size(), again.size());
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    EXPECT_TRUE(checks[i].isBall());
+    EXPECT_EQ(checks[i].describe(), again[i].describe());
+    EXPECT_EQ(checks[i].faces, again[i].faces);
+  }
+  mapping::MappingOptions lattice;
+  lattice.skin = mapping::SkinMode::Lattice;
+  mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, lattice, &checks);
+  EXPECT_TRUE(checks.empty());
 }
 
 TEST(ExactAuto, FallsBackToTheLatticeWhenExactPiecesDoNotClose) {

@@ -3,6 +3,7 @@
 /// @brief Exact pieces: the model's own surface cut by the cut planes (issue 9), the default
 ///        skin; mapPieces() is the lattice resampling (`--skin lattice`).
 
+#include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/pieces.h>
 
 #include <vector>
@@ -41,8 +42,12 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
 ///        progress passed on). SkinMode::Auto maps exactly, checks every piece (checkPieces())
 ///        and, when one is not a closed ball or a skin fragment found no inside cell, maps by
 ///        the lattice instead and says why in Pieces::skinFallback.
+/// @param checks when not null: checkPieces() of the returned pieces where mapSkin() made them
+///        (SkinMode::Auto keeping the exact pieces), so a caller need not check large models
+///        twice; else cleared
 Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
-               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options);
+               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options,
+               std::vector<PieceCheck>* checks = nullptr);
 
 }  // namespace polyfab::mapping
