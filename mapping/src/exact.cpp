@@ -83,13 +83,18 @@ Vector3d centroid(const std::vector<int>& polygon, const std::vector<ClipVertex>
 }
 
 // Inward direction of a boundary triangle: axis and sign of its outward normal (sign 0 when
-// the triangle has no area).
-std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube,
+// the triangle has no area). A charted triangle faces its chart's way (the pair's own polycube
+// normal), also where snapping turned it over or flattened it: the model triangle it maps to
+// is real surface, inside on that side.
+std::pair<int, int> outwardAxis(const vdbcore::MeshPair& pair,
+                                const vdbcore::SnappedPolycube& polycube,
                                 const std::vector<Vector3d>& points, int t) {
   const auto& tri = polycube.triangles[t];
-  const Vector3d n = (points[tri[1]] - points[tri[0]]).cross(points[tri[2]] - points[tri[0]]);
+  const bool charted = polycube.trianglePlane[t] >= 0;
+  const std::vector<Vector3d>& P = charted ? pair.polycubePoints : points;
+  const Vector3d n = (P[tri[1]] - P[tri[0]]).cross(P[tri[2]] - P[tri[0]]);
   int axis = 0;
-  if (polycube.trianglePlane[t] >= 0) {
+  if (charted) {
     axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
   } else {
     n.cwiseAbs().maxCoeff(&axis);
@@ -99,9 +104,9 @@ std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube,
 
 // The piece of the cell just inside the surface at a skin fragment (-1 when it is outside).
 int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
-              const vdbcore::SnappedPolycube& polycube, const std::vector<Vector3d>& points,
-              const CellPieces& cells) {
-  const auto [axis, side] = outwardAxis(polycube, points, f.element);
+              const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+              const std::vector<Vector3d>& points, const CellPieces& cells) {
+  const auto [axis, side] = outwardAxis(pair, polycube, points, f.element);
   const Vector3d c = centroid(f.polygon, vertices);
   Eigen::Vector3i cell;
   for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
@@ -211,7 +216,8 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
     clipper.clipTriangle(int(t), polycube.triangles[t], frags);
   std::vector<int> skinPieces(frags.size());
   for (std::size_t f = 0; f < frags.size(); ++f)
-    skinPieces[f] = skinPiece(frags[f], clipper.vertices(), polycube, untangled.points, cells);
+    skinPieces[f] =
+        skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
   labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled);
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);

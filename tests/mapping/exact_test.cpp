@@ -172,7 +172,8 @@ TEST(Exact, SameBytesForAnyThreadCount) {
 }
 
 // The real pairs of ../shared/data: volume pairs must close; report the rest.
-void realPair(const std::string& model, const std::string& polycube, bool requireBalls) {
+void realPair(const std::string& model, const std::string& polycube, bool requireBalls,
+              mapping::ExactStats* stats = nullptr) {
   const auto m = polyfab::test::sharedData(model), p = polyfab::test::sharedData(polycube);
   if (m.empty() || p.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
   ExactRun r = run(vdb::loadPair(m, p), sweep::CutMode::Paper, 0);
@@ -187,6 +188,7 @@ void realPair(const std::string& model, const std::string& polycube, bool requir
             << " skin + " << interface << " interface triangles; " << r.pieces.exact.cutTriangles
             << " cut\n";
   expectExact(r, requireBalls);
+  if (stats) *stats = r.pieces.exact;
 }
 
 TEST(ExactReal, CherchiBunny) {
@@ -199,8 +201,15 @@ TEST(ExactReal, CherchiHand) {
 TEST(ExactReal, KittyTetClosesOnceUntangled) {
   realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", true);
 }
+// Its cut curve crossed itself on z = 32 while turned-over triangles were classified by their
+// snapped normals; faced their charts' way, every plane triangulates.
 TEST(ExactReal, KittySurface) {
-  realPair("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj", false);
+  mapping::ExactStats stats;
+  stats.failedPlanes = 1;
+  realPair("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj", false, &stats);
+  if (!IsSkipped()) {
+    EXPECT_EQ(stats.failedPlanes, 0u);
+  }
 }
 
 }  // namespace
