@@ -59,6 +59,11 @@ double measure(const Element& e, const std::vector<Vector3d>& P) {
   return f;
 }
 
+// At most this many linear programs per untangling (and 4 per turned element): a lattice far
+// coarser than the polycube's own cells (cherchi2016 asm at R = 64: 20 k turned tets) would
+// otherwise take a minute; the relaxation and the centroid moves still run.
+constexpr std::size_t kMaxPrograms = 4096;
+
 class Untangler {
  public:
   Untangler(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
@@ -101,11 +106,15 @@ class Untangler {
   /// turned elements wins (the one without relaxation on a tie).
   Untangled run() {
     const std::vector<Vector3d> snapped = mPoints;
+    remeasure();
     const std::size_t before = countTurned();
+    mPrograms = std::min<std::size_t>(kMaxPrograms, 4 * before + 64);
     if (before == 0) return result(snapped, before);
     sweep();
     Untangled best = result(snapped, before);
+    if (best.turnedAfter == 0) return best;
     mPoints = snapped;
+    remeasure();
     relax();
     sweep();
     Untangled relaxed = result(snapped, before);
@@ -134,20 +143,45 @@ class Untangler {
   }
 
   // Linear programs in vertex order over the vertices of turned elements, until none moves.
+  // A vertex whose program failed is tried again only once a neighbour has moved.
   void sweep() {
+    std::vector<int> changed(mPoints.size(), 0), failed(mPoints.size(), -1);
+    std::size_t lastTurned = countTurned();
     for (int pass = 0; pass < 32; ++pass) {
       std::size_t moved = 0;
-      for (int v : turnedVertices())
-        if (!allFacing(v) && relocate(v)) ++moved;
-      if (moved == 0) break;
+      for (int v : turnedVertices()) {
+        if (allFacing(v) || failed[v] >= changed[v]) continue;
+        if (!relocate(v)) {
+          failed[v] = changed[v];
+          continue;
+        }
+        ++moved;
+        refresh(v);
+        for (int u : mNeighbours[v]) ++changed[u];
+      }
+      // Vertices can trade a fold back and forth: stop when a pass turns nothing back.
+      const std::size_t turned = countTurned();
+      if (moved == 0 || turned >= lastTurned) break;
+      lastTurned = turned;
     }
+  }
+
+  void remeasure() {
+    mTurned.assign(mElements.size(), 0);
+    for (std::size_t e = 0; e < mElements.size(); ++e)
+      mTurned[e] = !(measure(mElements[e], mPoints) > 0);
+  }
+
+  void refresh(int v) {
+    for (const auto& [id, slot] : mIncident[v])
+      mTurned[id] = !(measure(mElements[id], mPoints) > 0);
   }
 
   std::vector<int> turnedVertices() const {
     std::vector<int> out;
-    for (const Element& e : mElements)
-      if (!(measure(e, mPoints) > 0))
-        for (int k = 0; k < e.n; ++k) out.push_back(e.v[k]);
+    for (std::size_t e = 0; e < mElements.size(); ++e)
+      if (mTurned[e])
+        for (int k = 0; k < mElements[e].n; ++k) out.push_back(mElements[e].v[k]);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -165,23 +199,24 @@ class Untangler {
         region[v] = 1;
         for (int u : mNeighbours[v]) region[u] = 1;
       }
-      std::vector<Vector3d> next = mPoints;
+      std::vector<std::pair<int, Vector3d>> next;
       for (std::size_t v = 0; v < mPoints.size(); ++v) {
         if (!region[v] || mNeighbours[v].empty()) continue;
         Vector3d sum = Vector3d::Zero();
         for (int u : mNeighbours[v]) sum += mPoints[u];
+        Vector3d p = mPoints[v];
         for (int a = 0; a < 3; ++a)
-          if (mFree[v][a]) next[v][a] = sum[a] / double(mNeighbours[v].size());
+          if (mFree[v][a]) p[a] = sum[a] / double(mNeighbours[v].size());
+        if (p != mPoints[v]) next.emplace_back(int(v), p);
       }
-      if (next == mPoints) break;
-      mPoints = std::move(next);
+      if (next.empty()) break;
+      for (const auto& [v, p] : next) mPoints[v] = p;
+      for (const auto& [v, p] : next) refresh(v);
     }
   }
 
   std::size_t countTurned() const {
-    std::size_t n = 0;
-    for (const Element& e : mElements) n += !(measure(e, mPoints) > 0);
-    return n;
+    return std::size_t(std::count(mTurned.begin(), mTurned.end(), 1));
   }
 
   bool allFacing(int v) const {
@@ -190,6 +225,7 @@ class Untangler {
     return true;
   }
 
+  bool tryCentroid(int v);
   // Maximise the smallest margin f_e / |g_e| over v's elements, v in its neighbours' box.
   bool relocate(int v);
 
@@ -197,8 +233,31 @@ class Untangler {
   std::vector<std::array<bool, 3>> mFree;
   std::vector<std::vector<std::pair<int, int>>> mIncident;  // (element, slot)
   std::vector<Element> mElements;
+  std::size_t mPrograms = 0;                  // linear programs left to solve (about 1 ms each)
+  std::vector<std::uint8_t> mTurned;          // per element: not facing its way at mPoints
   std::vector<std::vector<int>> mNeighbours;  // through edges of triangles and tets
 };
+
+// The centroid of v's neighbours (free coordinates only): taken when it turns more of v's
+// elements back than it turns over. Most folds of tet pairs go this way, without a program.
+bool Untangler::tryCentroid(int v) {
+  Vector3d sum = Vector3d::Zero();
+  for (int u : mNeighbours[v]) sum += mPoints[u];
+  const Vector3d before = mPoints[v];
+  int turnedBefore = 0, turnedAfter = 0;
+  for (const auto& [id, slot] : mIncident[v]) turnedBefore += mTurned[id];
+  for (int a = 0; a < 3; ++a)
+    if (mFree[v][a]) mPoints[v][a] = sum[a] / double(mNeighbours[v].size());
+  bool good = true;
+  for (const auto& [id, slot] : mIncident[v]) {
+    const bool turned = !(measure(mElements[id], mPoints) > 0);
+    turnedAfter += turned;
+    good &= !turned || mTurned[id];  // no good element turned over
+  }
+  if (good && turnedAfter < turnedBefore) return true;
+  mPoints[v] = before;
+  return false;
+}
 
 bool Untangler::relocate(int v) {
   std::array<int, 3> axes{};
@@ -206,6 +265,9 @@ bool Untangler::relocate(int v) {
   for (int a = 0; a < 3; ++a)
     if (mFree[v][a]) axes[d++] = a;
   if (d == 0 || mIncident[v].empty()) return false;
+  if (tryCentroid(v)) return true;
+  if (mPrograms == 0) return false;
+  --mPrograms;
   Vector3d lo = mPoints[v], hi = lo;
   for (const auto& [id, slot] : mIncident[v])
     for (int k = 0; k < mElements[id].n; ++k) {
