@@ -12,13 +12,19 @@
 //     triangles, model_triangles_per_s (end to end), peak_rss_MiB (the process's peak so far:
 //     run one benchmark per process for a clean figure). x0 at R = 64 is the CI smoke run;
 //     asm_out_x4 is 3.57 M triangles.
+//   exact_fidelity/<skin>/<pair>/<R>   the Hausdorff distance between the union of the skins and
+//     the model surface (sampled at vertices and triangle centroids, both ways, exact
+//     point-triangle distances), relative to the model's diagonal; R "auto" = the default.
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/mapping/exact.h>
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/polyfab.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -183,7 +189,149 @@ void endToEnd(benchmark::State& state, const std::string& name, int levels, int 
   fs::remove_all(out);
 }
 
+// Closest distance from points to a triangle surface: a uniform grid of the triangles' boxes,
+// searched in growing shells (exact point-triangle distances, Ericson's region test).
+class Distance {
+ public:
+  Distance(const std::vector<Eigen::Vector3d>& points, std::vector<std::array<int, 3>> triangles)
+      : mPoints(points), mTriangles(std::move(triangles)) {
+    mLo = mHi = points[mTriangles[0][0]];
+    for (const auto& t : mTriangles)
+      for (int v : t) mLo = mLo.cwiseMin(points[v]), mHi = mHi.cwiseMax(points[v]);
+    const double cells = std::max(1.0, std::cbrt(double(mTriangles.size())));
+    mCell = (mHi - mLo).maxCoeff() / cells + 1e-300;
+    for (int a = 0; a < 3; ++a) mDims[a] = std::max(1, int(std::ceil((mHi[a] - mLo[a]) / mCell)));
+    mGrid.resize(std::size_t(mDims[0]) * mDims[1] * mDims[2]);
+    for (std::size_t t = 0; t < mTriangles.size(); ++t) {
+      Eigen::Vector3d lo = points[mTriangles[t][0]], hi = lo;
+      for (int v : mTriangles[t]) lo = lo.cwiseMin(points[v]), hi = hi.cwiseMax(points[v]);
+      const Eigen::Vector3i a = cellOf(lo), b = cellOf(hi);
+      for (int z = a[2]; z <= b[2]; ++z)
+        for (int y = a[1]; y <= b[1]; ++y)
+          for (int x = a[0]; x <= b[0]; ++x) mGrid[index({x, y, z})].push_back(int(t));
+    }
+  }
+
+  double operator()(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3i c = cellOf(p);
+    double best = std::numeric_limits<double>::infinity();
+    for (int ring = 0; ring <= mDims.maxCoeff(); ++ring) {
+      for (int z = c[2] - ring; z <= c[2] + ring; ++z)
+        for (int y = c[1] - ring; y <= c[1] + ring; ++y)
+          for (int x = c[0] - ring; x <= c[0] + ring; ++x) {
+            const Eigen::Vector3i q(x, y, z);
+            if ((q - c).cwiseAbs().maxCoeff() != ring || (q.array() < 0).any() ||
+                (q.array() >= mDims.array()).any())
+              continue;
+            for (int t : mGrid[index(q)]) best = std::min(best, toTriangle(p, mTriangles[t]));
+          }
+      // Every triangle within ring cells (beyond the point's own cell) has been seen.
+      if (best <= ring * mCell) break;
+    }
+    return best;
+  }
+
+ private:
+  Eigen::Vector3i cellOf(const Eigen::Vector3d& p) const {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(int(std::floor((p[a] - mLo[a]) / mCell)), 0, mDims[a] - 1);
+    return c;
+  }
+  std::size_t index(const Eigen::Vector3i& c) const {
+    return (std::size_t(c[2]) * mDims[1] + c[1]) * mDims[0] + c[0];
+  }
+  double toTriangle(const Eigen::Vector3d& p, const std::array<int, 3>& t) const {
+    const Eigen::Vector3d &a = mPoints[t[0]], &b = mPoints[t[1]], &c = mPoints[t[2]];
+    const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return ap.norm();
+    const Eigen::Vector3d bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return bp.norm();
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+    const Eigen::Vector3d cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return cp.norm();
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+      return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+    const double denom = 1 / (va + vb + vc);
+    return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+  }
+
+  const std::vector<Eigen::Vector3d>& mPoints;
+  std::vector<std::array<int, 3>> mTriangles;
+  Eigen::Vector3d mLo, mHi;
+  double mCell = 1;
+  Eigen::Vector3i mDims;
+  std::vector<std::vector<int>> mGrid;
+};
+
+// Largest distance from the vertices and triangle centroids of one surface to the other.
+double oneSided(const std::vector<Eigen::Vector3d>& from,
+                const std::vector<std::array<int, 3>>& fromTriangles, const Distance& to) {
+  double worst = 0;
+  for (const auto& t : fromTriangles) {
+    for (int v : t) worst = std::max(worst, to(from[v]));
+    worst = std::max(worst, to((from[t[0]] + from[t[1]] + from[t[2]]) / 3));
+  }
+  return worst;
+}
+
+//   exact_fidelity/<skin>/<pair>/<R>: the Hausdorff distance (sampled at vertices and triangle
+//   centroids, both ways) between the union of the pieces' skins and the model surface,
+//   relative to the model's bounding-box diagonal (counters skin_to_model, model_to_skin).
+void fidelity(benchmark::State& state, const std::string& name, int r, mapping::SkinMode skin) {
+  const Input& in = input(name);
+  if (!in.missing.empty()) {
+    state.SkipWithError(in.missing.c_str());
+    return;
+  }
+  Options options;
+  options.lattice.resolution = r;
+  options.mapping.skin = skin;
+  Result result;
+  for (auto _ : state) result = decompose(in.pair, options);
+  std::vector<Eigen::Vector3d> skinPoints;
+  std::vector<std::array<int, 3>> skinTriangles;
+  for (const auto& p : result.pieces) {
+    const int base = int(skinPoints.size());
+    skinPoints.insert(skinPoints.end(), p.vertices.begin(), p.vertices.end());
+    for (std::size_t f = 0; f < p.triangles.size(); ++f)
+      if (p.tags[f] == mapping::FaceTag::Skin)
+        skinTriangles.push_back(
+            {base + p.triangles[f][0], base + p.triangles[f][1], base + p.triangles[f][2]});
+  }
+  const auto& M = in.pair.modelPoints;
+  const auto [lo, hi] = io::boundingBox(M);
+  const double diagonal = (hi - lo).norm();
+  const Distance toModel(M, in.pair.boundary), toSkin(skinPoints, skinTriangles);
+  state.counters["skin_to_model"] = oneSided(skinPoints, skinTriangles, toModel) / diagonal;
+  state.counters["model_to_skin"] = oneSided(M, in.pair.boundary, toSkin) / diagonal;
+  state.counters["skin_triangles"] = double(skinTriangles.size());
+  state.counters["model_triangles"] = double(in.pair.boundary.size());
+  std::size_t balls = 0;
+  for (const auto& p : result.pieces) balls += p.check.isBall();
+  state.counters["balls"] = double(balls);
+  state.counters["pieces"] = double(result.pieces.size());
+  state.SetLabel(mapping::toString(result.mapped.skin));
+}
+
 void registerEndToEnd() {
+  for (const std::string name : {"bunny", "hand"})
+    for (int r : {0, 64, 256})
+      for (auto skin : {mapping::SkinMode::Exact, mapping::SkinMode::Lattice}) {
+        const std::string id = std::string("exact_fidelity/") + mapping::toString(skin) + "/" +
+                               name + "/" + (r ? std::to_string(r) : "auto");
+        benchmark::RegisterBenchmark(
+            id.c_str(), [name, r, skin](benchmark::State& s) { fidelity(s, name, r, skin); })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1);
+      }
   struct Case {
     std::string name;
     int levels, r;
