@@ -16,10 +16,10 @@ int planeCode(int axis, int plane) { return axis << 28 | plane; }
 int codeAxis(int code) { return code >> 28; }
 int codeIndex(int code) { return code & ((1 << 28) - 1); }
 
-// Two planes crossing an edge at parameters this close (relative to the edge) cross it at one
-// vertex: rounding alone separates them, and two vertices there would give two different
-// orders of the same points along the edge to the sections on either plane.
-constexpr double kSameParameter = 1e-13;
+// Edge parameters this close are compared in rational arithmetic (exactEdgeParameter()).
+constexpr double kNearParameter = 1e-9;
+// Stored coordinates this close to a plane (relative) are classified in rational arithmetic.
+constexpr double kNearPlane = 1e-7;
 
 }  // namespace
 
@@ -54,9 +54,29 @@ int PlaneClipper::sign(int v, int axis, int plane) const {
     if (sa == sb) return sa;
     if (sa == 0 || sb == 0) return sa + sb;
     const double t = edgeParameter(x.source[0], x.source[1], axis, plane);
+    if (std::abs(x.weight[1] - t) <= kNearParameter) {
+      // Two planes crossing the edge this close: their order along it, exactly.
+      const mpq_class tv = exactEdgeParameter(x.source[0], x.source[1], x.planes[0]),
+                      tp = exactEdgeParameter(x.source[0], x.source[1], code);
+      return tv < tp ? sa : tv > tp ? sb : 0;
+    }
     return x.weight[1] < t ? sa : x.weight[1] > t ? sb : 0;
   }
-  return signOf(x.point[axis] - c);
+  const double d = x.point[axis] - c;
+  // Within rounding of the plane, a face or tet vertex is classified exactly: its stored
+  // coordinate may round onto (or across) a plane it does not lie on.
+  if (x.source[2] >= 0 && std::abs(d) <= kNearPlane * (1 + std::abs(c))) {
+    const int exact = exactSign(x, axis, c);
+    if (exact != 2) return exact;
+  }
+  return signOf(d);
+}
+
+// Exact parameter along edge a -> b where it crosses the plane named by @a code.
+mpq_class PlaneClipper::exactEdgeParameter(int a, int b, int code) const {
+  const int axis = codeAxis(code);
+  const mpq_class pa(mPoints[a][axis]);
+  return (mpq_class(mPlanes[axis][codeIndex(code)]) - pa) / (mpq_class(mPoints[b][axis]) - pa);
 }
 
 // Parameter along edge a -> b (a < b) where it crosses the plane, clamped to [0, 1]; the same
@@ -66,35 +86,66 @@ double PlaneClipper::edgeParameter(int a, int b, int axis, int plane) const {
   return std::clamp((mPlanes[axis][plane] - mPoints[a][axis]) / d, 0.0, 1.0);
 }
 
+// The exact coordinate along @a axis of the point of simplex ids[0..n) on the n - 1 planes
+// @a codes (rational arithmetic, Cramer's rule); false when they do not fix a point.
+bool PlaneClipper::exactCoordinate(const int* ids, int n, const int* codes, int axis,
+                                   mpq_class& out) const {
+  const int m = n - 1;
+  if (m < 1 || m > 3) return false;
+  const Eigen::Vector3d& p0 = mPoints[ids[0]];
+  std::array<std::array<mpq_class, 3>, 3> a;
+  std::array<mpq_class, 3> b;
+  for (int r = 0; r < m; ++r) {
+    const int ax = codeAxis(codes[r]);
+    for (int k = 1; k < n; ++k) a[r][k - 1] = mpq_class(mPoints[ids[k]][ax]) - mpq_class(p0[ax]);
+    b[r] = mpq_class(mPlanes[ax][codeIndex(codes[r])]) - mpq_class(p0[ax]);
+  }
+  auto det = [&](const std::array<std::array<mpq_class, 3>, 3>& x) -> mpq_class {
+    if (m == 1) return x[0][0];
+    if (m == 2) return x[0][0] * x[1][1] - x[0][1] * x[1][0];
+    return x[0][0] * (x[1][1] * x[2][2] - x[1][2] * x[2][1]) -
+           x[0][1] * (x[1][0] * x[2][2] - x[1][2] * x[2][0]) +
+           x[0][2] * (x[1][0] * x[2][1] - x[1][1] * x[2][0]);
+  };
+  const mpq_class d = det(a);
+  if (d == 0) return false;
+  out = mpq_class(p0[axis]);
+  for (int k = 0; k < m; ++k) {
+    auto ak = a;
+    for (int r = 0; r < m; ++r) ak[r][k] = b[r];
+    out += det(ak) / d * (mpq_class(mPoints[ids[k + 1]][axis]) - mpq_class(p0[axis]));
+  }
+  return true;
+}
+
 // Exact test: the point of simplex s on s's planes (as many as its dimensions) lies on plane
 // x[axis] = value. Rational arithmetic (only asked for planes within rounding of the point).
 bool PlaneClipper::onPlaneExactly(const Support& s, const std::array<int, 3>& planes, int axis,
                                   double value) const {
-  const int m = s.n - 1;
-  if (m < 1 || m > 2) return false;
-  const Eigen::Vector3d& p0 = mPoints[s.ids[0]];
-  std::array<std::array<mpq_class, 2>, 2> a;
-  std::array<mpq_class, 2> b;
-  for (int r = 0; r < m; ++r) {
-    const int ax = codeAxis(planes[r]);
-    for (int k = 1; k < s.n; ++k)
-      a[r][k - 1] = mpq_class(mPoints[s.ids[k]][ax]) - mpq_class(p0[ax]);
-    b[r] = mpq_class(mPlanes[ax][codeIndex(planes[r])]) - mpq_class(p0[ax]);
+  mpq_class x;
+  return s.n >= 2 && s.n <= 3 && exactCoordinate(s.ids.data(), s.n, planes.data(), axis, x) &&
+         x == mpq_class(value);
+}
+
+// The exact sign of (x[axis] - c) of a face or tet vertex, from its simplex and planes; 2 when
+// its planes do not fix it (a singular crossing).
+int PlaneClipper::exactSign(const ClipVertex& x, int axis, double c) const {
+  int n = 0, m = 0;
+  while (n < 4 && x.source[n] >= 0) ++n;
+  while (m < 3 && x.planes[m] >= 0) ++m;
+  // The first n - 1 of its planes that fix a point (it lies on all of them).
+  static const int kPairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (const auto& pair : kPairs) {
+    std::array<int, 3> codes = x.planes;
+    if (n == 3 && m == 3) codes = {x.planes[pair[0]], x.planes[pair[1]], -1};
+    mpq_class value;
+    if (m >= n - 1 && exactCoordinate(x.source.data(), n, codes.data(), axis, value)) {
+      const mpq_class diff = value - mpq_class(c);
+      return (diff > 0) - (diff < 0);
+    }
+    if (!(n == 3 && m == 3)) break;
   }
-  std::array<mpq_class, 2> lambda;
-  if (m == 1) {
-    if (a[0][0] == 0) return false;
-    lambda[0] = b[0] / a[0][0];
-  } else {
-    const mpq_class det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    if (det == 0) return false;
-    lambda[0] = (b[0] * a[1][1] - a[0][1] * b[1]) / det;
-    lambda[1] = (a[0][0] * b[1] - b[0] * a[1][0]) / det;
-  }
-  mpq_class x(p0[axis]);
-  for (int k = 1; k < s.n; ++k)
-    x += lambda[k - 1] * (mpq_class(mPoints[s.ids[k]][axis]) - mpq_class(p0[axis]));
-  return x == mpq_class(value);
+  return 2;
 }
 
 // Barycentrics (lambda_1..n-1) of the point of simplex s on the given planes, from the
@@ -174,13 +225,16 @@ int PlaneClipper::crossing(const Support& s, int axis, int plane) {
       for (int c : {j - 1, j}) {
         if (c < 0 || c >= int(ps.size()) || std::abs(ps[c] - p[ax]) > 1e-9 * (1 + std::abs(p[ax])))
           continue;
-        // An edge: the same point when the plane crosses it at the same parameter (the order
-        // sign() uses); a face: exactly (rational arithmetic).
+        // An edge: the same point when the plane crosses it at exactly the same parameter; a
+        // face: exactly on the plane (both in rational arithmetic).
         const double da = mPoints[s.ids[0]][ax] - ps[c], db = mPoints[s.ids[1]][ax] - ps[c];
-        const bool same = s.n == 2 ? (da < 0) != (db < 0) && da != 0 && db != 0 &&
-                                         std::abs(edgeParameter(s.ids[0], s.ids[1], ax, c) -
-                                                  lambda[0]) <= kSameParameter
-                                   : onPlaneExactly(s, planes, ax, ps[c]);
+        const bool same =
+            s.n == 2 ? (da < 0) != (db < 0) && da != 0 && db != 0 &&
+                           std::abs(edgeParameter(s.ids[0], s.ids[1], ax, c) - lambda[0]) <=
+                               kNearParameter &&
+                           exactEdgeParameter(s.ids[0], s.ids[1], planes[0]) ==
+                               exactEdgeParameter(s.ids[0], s.ids[1], planeCode(ax, c))
+                     : onPlaneExactly(s, planes, ax, ps[c]);
         if (same) {
           all[m++] = planeCode(ax, c);
           break;
@@ -292,13 +346,26 @@ void PlaneClipper::clipPolygon(Polygon poly, const Support& inside, ClipFragment
       double lo = mVertices[f.v[0]].point[axis], hi = lo;
       for (int v : f.v)
         lo = std::min(lo, mVertices[v].point[axis]), hi = std::max(hi, mVertices[v].point[axis]);
-      int j = int(std::upper_bound(planes.begin(), planes.end(), lo) - planes.begin());
-      for (; j < int(planes.size()) && planes[j] < hi; ++j) {
+      // Planes within rounding of the ends too: the exact signs say whether they cross.
+      const double slack = kNearPlane * (1 + std::max(std::abs(lo), std::abs(hi)));
+      int j = int(std::upper_bound(planes.begin(), planes.end(), lo - slack) - planes.begin());
+      for (; j < int(planes.size()) && planes[j] < hi + slack; ++j) {
+        bool below = false, above = false;
+        for (int v : f.v) {
+          const int sg = sign(v, axis, j);
+          below |= sg < 0;
+          above |= sg > 0;
+        }
+        if (!above) break;     // wholly below this plane and every later one
+        if (!below) continue;  // wholly above: a later plane may cross it
         Polygon low, high;
         if (!split(f, inside, axis, j, low, high)) break;
+        low.slab = high.slab = f.slab;
+        low.slab[axis] = j;
         next.push_back(std::move(low));
         f = std::move(high);
       }
+      f.slab[axis] = j;
       next.push_back(std::move(f));
     }
     std::swap(current, next);
@@ -306,12 +373,7 @@ void PlaneClipper::clipPolygon(Polygon poly, const Support& inside, ClipFragment
   if (current.size() > 1) ++mStats.cutElements;
   for (Polygon& f : current) {
     ClipFragment frag = proto;
-    for (int axis = 0; axis < 3; ++axis) {
-      double hi = mVertices[f.v[0]].point[axis];
-      for (int v : f.v) hi = std::max(hi, mVertices[v].point[axis]);
-      frag.slab[axis] = int(std::lower_bound(mPlanes[axis].begin(), mPlanes[axis].end(), hi) -
-                            mPlanes[axis].begin());
-    }
+    frag.slab = f.slab;
     frag.polygon = std::move(f.v);
     out.push_back(std::move(frag));
   }

@@ -23,12 +23,19 @@
 /// dimensions). It is computed once per name, from the simplex's own input vertices, and its
 /// coordinates on its planes are set to exactly the planes' values; so both triangles of an
 /// edge, a tet's face and the boundary triangle it is, and every section through them share it
-/// bit for bit, and there is no T-junction. A vertex is classified against a plane by the exact
-/// sign of (x[axis] - c) of its stored coordinate (0 when it lies on that plane by name): a
-/// vertex on a plane is on it and never duplicated. Planes are applied per axis (x, y, z), in
-/// increasing order. A polygon whose rounded vertex signs are not those of a convex polygon
-/// (possible only within rounding of a plane) keeps its crossings, so it still conforms, but is
-/// not split (ClipResult::unsplit). Serial, so the numbering does not depend on threads.
+/// bit for bit, and there is no T-junction. A vertex is classified against a plane exactly: 0
+/// when it lies on that plane by name; a vertex of an edge by its parameter along the edge
+/// against the plane's (in rational arithmetic when they are close, so two planes crossing an
+/// edge a rounding apart are two vertices in their true order, and one only when they cross it
+/// at exactly one point); a face or tet vertex by the sign of its stored coordinate, or, within
+/// rounding of the plane, of its exact coordinate (rational arithmetic from its simplex and
+/// planes). A vertex on a plane is on it and never duplicated. Planes are applied per axis (x,
+/// y, z), in increasing order, and a fragment's slab per axis follows from those signs too.
+/// A polygon whose vertex signs are not those of a convex polygon keeps its crossings, so it
+/// still conforms, but is not split (ClipResult::unsplit). Serial, so the numbering does not
+/// depend on threads.
+
+#include <gmpxx.h>
 
 #include <Eigen/Core>
 #include <array>
@@ -50,8 +57,8 @@ struct ClipVertex {
 /// A convex piece of one input triangle (or tet section) between consecutive planes.
 struct ClipFragment {
   int element = -1;  ///< input triangle or tet
-  /// Per axis: the number of planes strictly below the fragment's highest vertex, so the
-  /// fragment lies in [planes[slab-1], planes[slab]] (a fragment flat on plane j has slab j).
+  /// Per axis: the fragment lies in [planes[slab-1], planes[slab]] (a fragment flat on plane j
+  /// has slab j), decided by the exact signs of its vertices (not their rounded coordinates).
   std::array<int, 3> slab{{0, 0, 0}};
   int sectionAxis = -1, sectionPlane = -1;  ///< tet sections: the plane cut
   bool faceInPlane = false;  ///< a tet face lying on the section plane (emitted by the tet below)
@@ -100,7 +107,8 @@ class PlaneClipper {
   };
   struct Polygon {
     std::vector<int> v;
-    std::vector<Support> edge;  ///< edge i: v[i] -> v[i+1]
+    std::vector<Support> edge;           ///< edge i: v[i] -> v[i+1]
+    std::array<int, 3> slab{{0, 0, 0}};  ///< per clipped axis, by the exact signs
   };
   struct KeyHash {
     std::size_t operator()(const std::array<int, 7>& k) const;
@@ -108,8 +116,11 @@ class PlaneClipper {
 
   int sign(int v, int axis, int plane) const;
   double edgeParameter(int a, int b, int axis, int plane) const;
+  mpq_class exactEdgeParameter(int a, int b, int code) const;
   bool solve(const Support& s, const std::array<int, 3>& planes, Eigen::Vector3d& lambda) const;
   Eigen::Vector3d pointOf(const Support& s, const Eigen::Vector3d& lambda) const;
+  bool exactCoordinate(const int* ids, int n, const int* codes, int axis, mpq_class& out) const;
+  int exactSign(const ClipVertex& x, int axis, double c) const;
   bool onPlaneExactly(const Support& s, const std::array<int, 3>& planes, int axis,
                       double value) const;
   int crossing(const Support& s, int axis, int plane);

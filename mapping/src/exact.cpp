@@ -54,6 +54,14 @@ class CellPieces {
     const int i = int(std::lower_bound(p.begin(), p.end(), c) - p.begin());
     return side < 0 ? i - 1 : (i < int(p.size()) && p[i] == c ? i : i - 1);
   }
+  /// cellAt(), kept within the cells of the fragment's slab between the cut planes @a cuts
+  /// (the slab comes from exact signs; a centroid within rounding of a cut plane does not).
+  int cellIn(int axis, double x, int slab, const std::vector<double>& cuts) const {
+    int cell = cellAt(axis, x);
+    if (slab > 0) cell = std::max(cell, cellBeside(axis, cuts[slab - 1], 1));
+    if (slab < int(cuts.size())) cell = std::min(cell, cellBeside(axis, cuts[slab], -1));
+    return cell;
+  }
   int piece(const Eigen::Vector3i& cell) const {
     if (!mLattice.inside(cell[0], cell[1], cell[2])) return -1;
     const int label = mDecomposition.cellLabel[mLattice.cellIndex(cell[0], cell[1], cell[2])];
@@ -238,7 +246,9 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
         const Vector3d c = centroid(f.polygon, clipper.vertices());
         const double value = planes[f.sectionAxis][f.sectionPlane];
         Eigen::Vector3i low, high;
-        for (int a = 0; a < 3; ++a) low[a] = high[a] = cells.cellAt(a, c[a]);
+        // Within the fragment's slab: a sliver along a cut line has its centroid within
+        // rounding of the other plane (cherchi2016 bunny at R = 1024).
+        for (int a = 0; a < 3; ++a) low[a] = high[a] = cells.cellIn(a, c[a], f.slab[a], planes[a]);
         low[f.sectionAxis] = cells.cellBeside(f.sectionAxis, value, -1);
         high[f.sectionAxis] = cells.cellBeside(f.sectionAxis, value, 1);
         const int a = cells.piece(low), b = cells.piece(high);

@@ -284,3 +284,38 @@ TEST(Clip, TetSectionsCloseEveryBoxWithTheSkin) {
 }
 
 }  // namespace
+
+namespace {
+
+// Two planes crossing an edge a rounding apart (cherchi2016 bunny at R = 1024: the edge from a
+// hex corner to its centre crosses x = 394 and z = 118 at parameters 1.9e-16 apart) are two
+// vertices, not one: a tolerance that merged them made the faces beside the edge disagree with
+// the sections through it. Each fragment lies in the slab its exact signs say, and the
+// fragments still tile the triangle.
+TEST(Clip, PlanesCrossingAnEdgeARoundingApartAreTwoVertices) {
+  Points points{{399.53085046153853, 466.93068800000003, 112.46914953846149},
+                {375.73471999999998, 449.24114707692314, 136.2652799999999},
+                {400.80844800000006, 465.65309046153851, 157.53846153846155}};
+  Triangles tris{{0, 1, 2}};
+  Planes planes{{{394.0}, {}, {118.0}}};
+  const ClipResult r = clipTriangles(points, tris, planes);
+  std::vector<const polyfab::mapping::detail::ClipVertex*> onEdge;
+  for (const auto& v : r.vertices)
+    if (v.source[0] == 0 && v.source[1] == 1 && v.source[2] < 0) onEdge.push_back(&v);
+  ASSERT_EQ(onEdge.size(), 2u);
+  EXPECT_NE(onEdge[0]->planes, onEdge[1]->planes);
+  // x = 394 comes first from vertex 0 (exactly: 0.23242646406221350 < 0.23242646406221369).
+  double area = 0;
+  for (const auto& f : r.fragments) {
+    ASSERT_GE(f.polygon.size(), 3u);
+    for (std::size_t k = 1; k + 1 < f.polygon.size(); ++k)
+      area += (r.vertices[f.polygon[k]].point - r.vertices[f.polygon[0]].point)
+                  .cross(r.vertices[f.polygon[k + 1]].point - r.vertices[f.polygon[0]].point)
+                  .norm() /
+              2;
+  }
+  const double whole = (points[1] - points[0]).cross(points[2] - points[0]).norm() / 2;
+  EXPECT_NEAR(area, whole, 1e-12 * whole);
+}
+
+}  // namespace

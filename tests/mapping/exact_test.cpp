@@ -36,11 +36,13 @@ struct ExactRun {
 };
 
 ExactRun run(vdb::MeshPair pair, sweep::CutMode mode, double scale,
-             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth) {
+             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth,
+             int resolution = 0) {
   ExactRun r;
   r.pair = std::move(pair);
   vdb::SnapOptions so;
   so.scale = scale;
+  so.resolution = resolution;
   r.polycube = vdb::snapPolycube(r.pair, so);
   r.lattice = vdb::rasterize(r.polycube);
   sweep::SweepOptions sw;
@@ -173,10 +175,11 @@ TEST(Exact, SameBytesForAnyThreadCount) {
 
 // The real pairs of ../shared/data: volume pairs must close; report the rest.
 void realPair(const std::string& model, const std::string& polycube, bool requireBalls,
-              mapping::ExactStats* stats = nullptr) {
+              mapping::ExactStats* stats = nullptr, int resolution = 0) {
   const auto m = polyfab::test::sharedData(model), p = polyfab::test::sharedData(polycube);
   if (m.empty() || p.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
-  ExactRun r = run(vdb::loadPair(m, p), sweep::CutMode::Paper, 0);
+  ExactRun r = run(vdb::loadPair(m, p), sweep::CutMode::Paper, 0, mapping::InterfaceMode::Smooth,
+                   resolution);
   std::cout << "[ exact    ] inverted tets " << r.pieces.exact.invertedTets << ", unlabelled "
             << r.pieces.exact.unlabelled << ", unsplit " << r.pieces.exact.unsplitPolygons
             << ", singular " << r.pieces.exact.singularCrossings << ", failed planes "
@@ -218,6 +221,19 @@ namespace {
 
 TEST(ExactReal, CherchiAsmOut) {
   realPair("cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh", true);
+}
+// At a resolution that is not a whole scale of the integer polycube, cut planes pass within
+// rounding of the hex faces and of the edges to the hex centres (R = 1024: 512/13 lattice units
+// per cell): the planes' order along an edge, vertices near a plane and the slab of a sliver
+// are then decided exactly (bunny: 14 pieces did not close). asm_out at R = 256: snapping turns
+// tets over, which untangling turns back (16 of 32 did not close).
+TEST(ExactReal, CherchiBunnyAtANonIntegerScale) {
+  realPair("cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh", true, nullptr,
+           1024);
+}
+TEST(ExactReal, CherchiAsmOutAtANonIntegerScale) {
+  realPair("cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh", true, nullptr,
+           256);
 }
 TEST(ExactReal, CherchiAsmIn) {
   realPair("cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh", true);
