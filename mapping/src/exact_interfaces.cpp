@@ -29,12 +29,16 @@ std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
   std::map<PlaneKey, std::set<std::array<int, 2>>> out;
   const auto& L = pieces.exactLatticePoints;
+  std::vector<std::array<int, 2>> directed;  // sorted, distinct (a set was most of the time)
   for (const PieceMesh& mesh : pieces.pieces) {
-    std::set<std::array<int, 2>> directed;
+    directed.clear();
     for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) directed.insert({t[k], t[(k + 1) % 3]});
+      for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+    std::sort(directed.begin(), directed.end());
+    directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
     for (const auto& e : directed) {
-      if (directed.count({e[1], e[0]})) continue;
+      if (std::binary_search(directed.begin(), directed.end(), std::array<int, 2>{e[1], e[0]}))
+        continue;
       for (int a = 0; a < 3; ++a) {
         if (L[e[0]][a] != L[e[1]][a]) continue;
         const int j = planeOf(planes, a, L[e[0]][a]);
