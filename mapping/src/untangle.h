@@ -12,13 +12,18 @@
 ///
 ///   Untangled u = untangle(pair, polycube);   // u.points: polycube.points, some vertices moved
 ///
-/// A vertex of a turned element moves only along its free coordinates (boundary vertices
-/// within their planes, so the planes and the chain of every chart, hence the lattice's cells,
-/// stay as they were; interior vertices of volume pairs anywhere) to the position that maximises
-/// the smallest distance margin of all its charted triangles and tets (a linear program, CGAL's
-/// exact solver), within its neighbourhood's box; it moves only when every one of them then
-/// faces its way. Sweeps in vertex order until nothing turned is left or nothing moves.
-/// Deterministic; vertices of unaligned triangles (in no chart) stay.
+/// A vertex moves only along its free coordinates: a boundary vertex within its charts' planes
+/// (so the planes and the chain of every chart, hence the lattice's cells, stay as they were), a
+/// vertex of unaligned triangles only (on no plane, counted in no cell) and an interior vertex
+/// of a volume pair anywhere. Two variants, the one leaving fewer turned elements wins:
+///  - moves of the vertices of turned elements, each to its neighbours' centroid when that turns
+///    more of its elements back than over, else to the position that maximises the smallest
+///    distance margin of its turned elements while its good ones keep half their measure (a
+///    linear program, CGAL's exact solver; at most 4096 of them), in vertex order, until a pass
+///    turns nothing back;
+///  - the same after a Jacobi relaxation of the turned elements' vertices and their neighbours
+///    (the folds along polycube edges of real data are many vertices wide).
+/// Serial and deterministic.
 
 #include <polyfab/vdbcore/pair.h>
 #include <polyfab/vdbcore/snap.h>
