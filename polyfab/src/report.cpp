@@ -164,7 +164,10 @@ void addPieces(Json& report, const Result& r) {
                                  {"singular_crossings", e.singularCrossings},
                                  {"inverted_tets", e.invertedTets},
                                  {"unlabelled_fragments", e.unlabelled},
-                                 {"steiner_points", e.steinerPoints}};
+                                 {"steiner_points", e.steinerPoints},
+                                 {"turned_elements", e.turnedElements},
+                                 {"turned_after_untangling", e.turnedAfterUntangling},
+                                 {"untangled_vertices", e.untangledVertices}};
   }
 }
 

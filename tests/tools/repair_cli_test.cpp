@@ -63,6 +63,14 @@ TEST_P(RepairedPairs, DecomposeWithClosedPiecesAndTheirWarnings) {
   EXPECT_LT(std::abs(report["totals"]["volume_error"].get<double>()), 1e-9);
   const std::string warnings = report["warnings"].dump();
   for (const char* w : c.warnings) EXPECT_NE(warnings.find(w), std::string::npos) << w;
+  // The pieces are exact (no lattice fallback): elements snapping turned over were turned back.
+  const json& totals = report["totals"];
+  EXPECT_EQ(totals["skin"], "exact") << warnings;
+  EXPECT_EQ(totals["exact"]["turned_after_untangling"].get<std::size_t>(), 0u);
+  if (std::string(c.name) == "folded" || std::string(c.name) == "inverted") {
+    EXPECT_GT(totals["exact"]["turned_elements"].get<std::size_t>(), 0u);
+    EXPECT_GT(totals["exact"]["untangled_vertices"].get<std::size_t>(), 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue11, RepairedPairs, ::testing::ValuesIn(kCases),
