@@ -31,10 +31,13 @@ foreach(src ${bench_sources})
     set_tests_properties(bench_smoke_${name} PROPERTIES TIMEOUT 120 LABELS bench)
   endif()
 endforeach()
-# The bare-mesh benchmark reads the bunny's model surface from the shared data where present.
-if(TARGET bench_bare)
-  target_compile_definitions(bench_bare PRIVATE POLYFAB_BENCH_DATA="${POLYFAB_BENCH_DATA}")
-endif()
+# The bare-mesh benchmark reads the bunny's model surface from the shared data where present;
+# bench_plan times the facade on every shared pair it finds there.
+foreach(bench bench_bare bench_plan)
+  if(TARGET ${bench})
+    target_compile_definitions(${bench} PRIVATE POLYFAB_BENCH_DATA="${POLYFAB_BENCH_DATA}")
+  endif()
+endforeach()
 # The mapping benchmark runs the mapping's own closest-point callback (private header
 # mapping/src/point_query.h) in a bare Embree loop beside mapPieces.
 if(TARGET bench_mapping)

@@ -3,9 +3,15 @@
 //   plan/mapping   mapPieces on the paper-mode decomposition (one piece per cuboid)
 //   plan/engine    makePlan on those pieces: --model-size 300, printer 180x180x180, merge free
 // Both per (input, R) in one process, so their ratio is measured on one machine state.
+//   plan/shared/<pair>  the facade at default settings (exact skin, default resolution) on the
+//                       shared pairs (../shared/data; skipped where absent) with that printer:
+//                       counters mapping_ms and plan_ms (the stages' own times, summed over the
+//                       iterations) and plan_over_mapping, their ratio (the issue's <= 1x).
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/mapping/pieces.h>
+#include <polyfab/polyfab.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "bench_support.h"
@@ -64,7 +70,66 @@ double planStage(const std::string& name, int r, Counters& counters) {
   return t;
 }
 
+struct SharedPair {
+  std::string name, model, polycube;  // paths relative to the shared data folder
+};
+
+const std::vector<SharedPair>& sharedPairs() {
+  static const std::vector<SharedPair> pairs = {
+      {"bunny", "cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh"},
+      {"hand", "cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"},
+      {"asm_in", "cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"},
+      {"asm_out", "cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"},
+      {"kitty-tet", "huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk"},
+      {"kitty", "huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"},
+      {"fandisk", "huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj"},
+      {"rockerArm", "huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"}};
+  return pairs;
+}
+
+double stageMs(const Result& r, const std::string& stage) {
+  for (const auto& [name, ms] : r.timingsMs)
+    if (name == stage) return ms;
+  return 0;
+}
+
+// The facade on one shared pair, read once; mapping and plan times from the same runs.
+void sharedPlan(benchmark::State& state, const SharedPair& pair) {
+  namespace fs = std::filesystem;
+  const fs::path root = POLYFAB_BENCH_DATA;
+  const fs::path model = root / pair.model, polycube = root / pair.polycube;
+  std::error_code ec;
+  if (!fs::exists(model, ec) || !fs::exists(polycube, ec)) {
+    state.SkipWithError(("shared pair absent: " + model.string()).c_str());
+    return;
+  }
+  const vdbcore::MeshPair input = readPair(model, polycube);
+  Options options;
+  options.print.emplace();
+  options.print->printer = fabrication::parsePrinter("180x180x180");
+  options.print->scale.modelSize = 300;
+  double mappingMs = 0, planMs = 0;
+  Result r;
+  for (auto _ : state) {
+    r = decompose(input, options);
+    mappingMs += stageMs(r, "mapping");
+    planMs += stageMs(r, "plan");
+  }
+  const double n = double(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["mapping_ms"] = mappingMs / n;
+  state.counters["plan_ms"] = planMs / n;
+  state.counters["plan_over_mapping"] = mappingMs > 0 ? planMs / mappingMs : 0;
+  state.counters["pieces"] = double(r.plan ? r.plan->piecesBefore : 0);
+  state.counters["pieces_after"] = double(r.plan ? r.plan->pieces.size() : 0);
+  state.counters["lower_bound"] = double(r.plan ? r.plan->lowerBound : 0);
+}
+
 void registerPlan() {
+  for (const SharedPair& pair : sharedPairs())
+    benchmark::RegisterBenchmark(("plan/shared/" + pair.name).c_str(),
+                                 [&pair](benchmark::State& state) { sharedPlan(state, pair); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   const std::vector<std::string> inputs = {"bunny", "hand", "asm_out", "random:7"};
   const std::vector<int> rs = {64, 128, 256, 512};
   registerStage("plan", "mapping", false, mapStage, inputs, rs);
