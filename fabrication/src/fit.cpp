@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hull_points.h"
+
 namespace polyfab::fabrication {
 
 OrientedBox boxInFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& axes) {
@@ -130,18 +132,59 @@ struct Search {
   }
 };
 
+// Whether no box with one side @a height along the rotation axis can fit @a usable, whatever its
+// turn: that side must fit the largest usable side, and the rectangle, whose diagonal is at least
+// the points' extent along any direction (@a extents: along u, v, u + v and u - v, the last two
+// sqrt(2) too long), must fit two usable sides, so its diagonal at most the two largest ones'.
+bool cannotFitAbout(double height, const Eigen::Array4d& extents, const Eigen::Vector3d& usable) {
+  Eigen::Vector3d sorted = usable;
+  std::sort(sorted.data(), sorted.data() + 3);
+  const double slack = 1 + 1e-9;
+  const double diagonal =
+      std::max({extents[0], extents[1], extents[2] / std::sqrt(2.0), extents[3] / std::sqrt(2.0)});
+  return height > sorted[2] * slack || diagonal > std::hypot(sorted[1], sorted[2]) * slack;
+}
+
+// Whether no rotation about an axis of @a frame can fit (cannotFitAbout() for each), from the
+// extents along the axes and the diagonals of each pair, on all the points before any hull.
+bool noRotationFits(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame,
+                    const Eigen::Vector3d& usable) {
+  using Array9 = Eigen::Array<double, 9, 1>;
+  Array9 lo = Array9::Constant(INFINITY), hi = -lo;
+  for (const auto& p : points) {
+    const Eigen::Vector3d q = frame.transpose() * p;
+    Array9 keys;
+    keys << q.x(), q.y(), q.z(), q.y() + q.z(), q.y() - q.z(), q.z() + q.x(), q.z() - q.x(),
+        q.x() + q.y(), q.x() - q.y();
+    lo = lo.min(keys);
+    hi = hi.max(keys);
+  }
+  const Array9 e = hi - lo;
+  for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
+    const Eigen::Array4d flat(e[(k + 1) % 3], e[(k + 2) % 3], e[3 + 2 * k], e[4 + 2 * k]);
+    if (!cannotFitAbout(e[k], flat, usable)) return false;
+  }
+  return true;
+}
+
 // Rectangles about axis k of @a frame: hull edge directions and even samples.
 void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame, int k,
                  int samples, Search& search) {
   const Eigen::Vector3d w = frame.col(k), u = frame.col((k + 1) % 3), v = frame.col((k + 2) % 3);
   double wLo = INFINITY, wHi = -INFINITY;
+  Eigen::Array4d lo = Eigen::Array4d::Constant(INFINITY), hi = -lo;  // along u, v, u + v, u - v
   std::vector<Eigen::Vector2d> flat;
   flat.reserve(points.size());
   for (const auto& p : points) {
-    flat.emplace_back(p.dot(u), p.dot(v));
+    const double x = p.dot(u), y = p.dot(v);
+    flat.emplace_back(x, y);
     wLo = std::min(wLo, p.dot(w));
     wHi = std::max(wHi, p.dot(w));
+    const Eigen::Array4d keys(x, y, x + y, x - y);
+    lo = lo.min(keys);
+    hi = hi.max(keys);
   }
+  if (search.firstFit && cannotFitAbout(wHi - wLo, hi - lo, search.usable)) return;
   const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(flat));
   std::vector<double> angles;
   for (std::size_t i = 0; i < hull.size() && hull.size() >= 3; ++i) {
@@ -169,18 +212,31 @@ void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix
 
 }  // namespace
 
-BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame,
+BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matrix3d& frame,
                       const Eigen::Vector3d& usable, const BoxSearchOptions& options) {
   Search search{usable, options.firstFit, {}, false};
-  if (points.empty()) return search.result;
+  if (all.empty()) return search.result;
+  const auto finish = [&] {
+    if (!search.result.fits) search.result.fitting = search.result.smallest;
+    return search.result;
+  };
+  // A fit test about the frame alone: a bound on all the points may settle it before any hull.
+  if (options.firstFit && !options.aboutPrincipalAxes && noRotationFits(all, frame, usable)) {
+    search.offer(boxInFrame(all, frame));
+    return finish();
+  }
+  // Every candidate depends only on the hull's vertices: drop the points surely inside it (many,
+  // for a union of pieces: their shared faces).
+  const std::vector<Eigen::Vector3d> points = all.size() > 64 ? detail::hullCandidates(all) : all;
+  const int samples = std::max(options.angleSamples, 1);
   search.offer(boxInFrame(points, frame));
-  const Eigen::Matrix3d pca = principalAxes(points);
-  if (!search.done()) search.offer(boxInFrame(points, pca));
-  for (const Eigen::Matrix3d* f : {&frame, &pca})
-    for (int k = 0; k < 3 && !search.done() && (f == &frame || options.aboutPrincipalAxes); ++k)
-      searchAbout(points, *f, k, std::max(options.angleSamples, 1), search);
-  if (!search.result.fits) search.result.fitting = search.result.smallest;
-  return search.result;
+  for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, frame, k, samples, search);
+  if (options.aboutPrincipalAxes && !search.done()) {
+    const Eigen::Matrix3d pca = principalAxes(points);
+    search.offer(boxInFrame(points, pca));
+    for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, pca, k, samples, search);
+  }
+  return finish();
 }
 
 }  // namespace polyfab::fabrication

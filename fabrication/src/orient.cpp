@@ -118,7 +118,7 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
                               const std::vector<Eigen::Vector3d>* hullIn) {
   std::vector<Orientation> all;
   // Poses need only the hull's vertices (same boxes, same footprints).
-  const std::vector<Eigen::Vector3d> hull = hullIn ? *hullIn : detail::hullPoints(soup.points);
+  const std::vector<Eigen::Vector3d> hull = hullIn ? *hullIn : detail::hullCandidates(soup.points);
   // Interfaces: the area-weighted mean outward normal of the faces shared with each neighbour.
   std::map<int, Eigen::Vector3d> normals;
   for (std::size_t t = 0; t < soup.triangles.size(); ++t) {

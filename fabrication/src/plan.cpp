@@ -85,7 +85,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
     n.graph.volume[i] = std::abs(soupVolume(soup));
     for (std::size_t k = 0; k < soup.points.size(); ++k)
       n.moments[i].add(soup.latticePoints[k], soup.points[k]);
-    n.hulls[i] = detail::hullPoints(soup.points);
+    n.hulls[i] = detail::hullCandidates(soup.points);
     n.soups[i] = std::move(soup);
   });
   for (std::size_t i = 0; i < count; ++i)
@@ -360,7 +360,7 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   for (const auto& m : sources) {
     verdicts.push_back(judge(m));
     full.push_back(judge.fullSearch(m, options.boxes));
-    hulls.push_back(judge.points(m));  // the pieces' hull points
+    hulls.push_back(detail::hullCandidates(judge.points(m)));  // the poses need only these
   }
   plan.pieces.resize(sources.size());
   tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t k) {

@@ -25,33 +25,39 @@ PieceSoup clusterSoup(const mapping::Pieces& pieces, const std::vector<int>& mem
   const auto keptTriangle = [&](const mapping::PieceMesh& piece, std::size_t t) {
     return keptAcross(piece.triangleNeighbours[t]);
   };
-  // Local vertex ids in order of first use.
-  std::vector<int> order, used;
-  for (int m : members) {
-    const mapping::PieceMesh& piece = pieces.pieces[m];
-    for (std::size_t q = 0; q < piece.quads.size(); ++q)
-      if (kept(piece, q)) order.insert(order.end(), piece.quads[q].begin(), piece.quads[q].end());
-    for (std::size_t t = 0; t < piece.triangles.size(); ++t)
-      if (keptTriangle(piece, t))
-        order.insert(order.end(), piece.triangles[t].begin(), piece.triangles[t].end());
-  }
-  used = order;
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  std::vector<int> local(used.size(), -1);
-  for (int g : order) {
-    int& l = local[std::lower_bound(used.begin(), used.end(), g) - used.begin()];
-    if (l >= 0) continue;
+  // Local vertex ids in order of first use, in a per-thread table over the global vertices
+  // (reset after use, so a call costs its own size).
+  thread_local std::vector<int> local;
+  local.resize(pieces.points.size(), -1);
+  std::vector<int> globals;  // of the soup's points, to reset the table
+  struct Reset {
+    std::vector<int>& table;
+    const std::vector<int>& used;
+    ~Reset() {
+      for (int g : used) table[std::size_t(g)] = -1;
+    }
+  } reset{local, globals};  // also on an exception
+  const auto use = [&](int g) {
+    int& l = local[std::size_t(g)];
+    if (l >= 0) return;
     l = int(soup.points.size());
+    globals.push_back(g);
     soup.points.push_back(pieces.points[g]);
     // Lattice coordinates: integers for lattice pieces, real for exact ones.
     soup.latticePoints.push_back(pieces.exactLatticePoints.empty()
                                      ? pieces.latticePoints[g].cast<double>().eval()
                                      : pieces.exactLatticePoints[g]);
-  }
-  const auto vertex = [&](int g) {
-    return local[std::lower_bound(used.begin(), used.end(), g) - used.begin()];
   };
+  for (int m : members) {
+    const mapping::PieceMesh& piece = pieces.pieces[m];
+    for (std::size_t q = 0; q < piece.quads.size(); ++q)
+      if (kept(piece, q))
+        for (int g : piece.quads[q]) use(g);
+    for (std::size_t t = 0; t < piece.triangles.size(); ++t)
+      if (keptTriangle(piece, t))
+        for (int g : piece.triangles[t]) use(g);
+  }
+  const auto vertex = [&](int g) { return local[std::size_t(g)]; };
   for (int m : members) {
     const mapping::PieceMesh& piece = pieces.pieces[m];
     for (std::size_t q = 0; q < piece.quads.size(); ++q) {

@@ -33,9 +33,12 @@ bool fitsIn(const Eigen::Vector3d& size, const Eigen::Vector3d& usable,
 /// @brief Options of searchBoxes().
 struct BoxSearchOptions {
   int angleSamples = 90;  ///< extra rotations about each axis, evenly over 90 degrees
-  /// Stop at the first fitting candidate (a fit test, not the least fitting box).
+  /// A fit test, not the least fitting box: stop at the first fitting candidate, and skip the
+  /// rotations about an axis when a bound shows that none of them can fit. @c smallest (and
+  /// @c fitting when nothing fits) then cover only the candidates tried.
   bool firstFit = false;
-  /// Also rotate about the principal axes (not only the given frame's).
+  /// Also the box in the principal axes of the points and the rotations about them (not only
+  /// the given frame's).
   bool aboutPrincipalAxes = true;
 };
 
@@ -49,10 +52,13 @@ struct BoxSearch {
 
 /// @brief Search oriented boxes of @a points.
 ///
-/// Candidates: the box in @a frame (its 24 rotations have one box, tried in every permutation by
-/// fitsIn()) and in the principal axes of the points; then, about each axis of these two frames,
-/// the rectangles of the points' 2D hull aligned with every hull edge (rotating calipers: the
-/// minimum-area rectangle has a side on the hull) and at @c angleSamples even angles.
+/// Candidates, in this order: the box in @a frame (its 24 rotations have one box, tried in every
+/// permutation by fitsIn()); about each axis of @a frame, the rectangles of the points' 2D hull
+/// aligned with every hull edge (rotating calipers: the minimum-area rectangle has a side on the
+/// hull) and at @c angleSamples even angles; with @c aboutPrincipalAxes, the box in the
+/// principal axes of the points and the same rotations about those axes. Only the points' hull
+/// matters: points surely inside it are dropped first (an Akl-Toussaint filter), so a union of
+/// pieces costs its hull, not its size.
 /// @param usable the printer box less clearance (see usableVolume())
 BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame,
                       const Eigen::Vector3d& usable, const BoxSearchOptions& options = {});
