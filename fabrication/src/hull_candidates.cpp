@@ -81,8 +81,16 @@ std::vector<Eigen::Vector3d> hullCandidates(const std::vector<Eigen::Vector3d>& 
   for (std::size_t i : extreme) corners.push_back(points[i]);
   const std::vector<Plane> planes = supportingPlanes(corners, eps, extent);
   if (planes.size() < 4) return points;
+  // A ball inside every plane by the margin: the points in it go without the plane tests.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& c : corners) centre += c;
+  centre /= double(corners.size());
+  double radius = INFINITY;
+  for (const auto& h : planes) radius = std::min(radius, h.offset - eps - h.normal.dot(centre));
+  const double inner = radius > 0 ? radius * radius * (1 - 1e-9) : -1;
   std::vector<Eigen::Vector3d> out;
   for (const auto& p : points) {
+    if ((p - centre).squaredNorm() < inner) continue;
     const bool inside = std::all_of(planes.begin(), planes.end(), [&](const Plane& h) {
       return h.normal.dot(p) < h.offset - eps;
     });
