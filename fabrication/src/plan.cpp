@@ -1,3 +1,4 @@
+#include <polyfab/fabrication/interlock.h>
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/fabrication/plates.h>
 #include <polyfab/io/error.h>
@@ -98,10 +99,16 @@ class Judge {
  public:
   Judge(const Nodes& nodes, const mapping::Pieces& pieces, const sweep::Decomposition& d,
         const PlanOptions& options, const Eigen::Vector3d& usable)
-      : mNodes(nodes), mPieces(pieces), mD(d), mOptions(options), mUsable(usable) {}
+      : mNodes(nodes),
+        mPieces(pieces),
+        mD(d),
+        mOptions(options),
+        mUsable(usable),
+        mRemovability(d) {}
 
   struct Verdict {
     bool fits = false, box = false, sliver = false;
+    std::uint8_t freeDirections = 0x3f;  ///< see Removability (free merges of a fitting set)
     double volume = 0, thickness = 0;
     BoxSearch search;
     Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
@@ -159,11 +166,20 @@ class Judge {
       v.volume = v.search.fitting.volume();
     }
     v.box = isLatticeBox(members);
+    if (mOptions.merge == MergeMode::Free && v.fits && members.size() > 1)
+      v.freeDirections = mRemovability.freeDirections(cuboidsOf(members));
     const std::lock_guard<std::mutex> lock(mMutex);  // another thread may have added it
     return mMemo.emplace(members, v).first->second;
   }
 
  private:
+  std::vector<int> cuboidsOf(const std::vector<int>& members) const {
+    std::vector<int> out;
+    for (int m : members)
+      out.insert(out.end(), mPieces.pieces[m].cuboids.begin(), mPieces.pieces[m].cuboids.end());
+    return out;
+  }
+
   bool isLatticeBox(const std::vector<int>& members) const {
     Eigen::Vector3i lo = Eigen::Vector3i::Constant(INT32_MAX), hi = -lo;
     std::uint64_t cells = 0;
@@ -183,6 +199,7 @@ class Judge {
   const sweep::Decomposition& mD;
   const PlanOptions& mOptions;
   Eigen::Vector3d mUsable;
+  Removability mRemovability;
   std::map<std::vector<int>, Verdict> mMemo;  // node references stay valid on insertion
   std::mutex mMutex;
 };
@@ -321,7 +338,8 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
     for (int k : g) m.insert(m.end(), groups[k].begin(), groups[k].end());
     std::sort(m.begin(), m.end());
     const auto& v = judge(m);
-    const bool accept = options.merge == MergeMode::Free ||
+    // Free merges must not interlock (interlock.h), box merges must stay lattice boxes.
+    const bool accept = (options.merge == MergeMode::Free && v.freeDirections != 0) ||
                         (options.merge == MergeMode::Box && v.box) || g.size() == 1;
     return ClusterVerdict{v.fits, v.fits && accept, v.volume};
   };
@@ -377,6 +395,7 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
     p.box = full[k].fitting;
     p.thickness = verdicts[k].thickness;
     p.sliver = verdicts[k].sliver;
+    p.freeDirections = verdicts[k].freeDirections;
     p.orientation = chooseOrientation(p.mesh, verdicts[k].frame, plan.usable, estimator, orient,
                                       &full[k], nullptr, &hulls[k]);
     p.fits = p.orientation.fits;

@@ -36,6 +36,13 @@ nlohmann::ordered_json pieceJson(const PlannedPiece& p) {
   j["volume_mm3"] = round6(p.volume);
   j["thickness_mm"] = round6(p.thickness);
   j["sliver"] = p.sliver;
+  if (p.freeDirections != 0x3f) {  // checked: a free merge of several pieces
+    static const char* names[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    nlohmann::ordered_json along = nlohmann::ordered_json::array();
+    for (int d = 0; d < 6; ++d)
+      if (p.freeDirections >> d & 1) along.push_back(names[d]);
+    j["removable_along"] = along;  // lattice directions it comes out of the rest along
+  }
   j["fits"] = p.fits;
   j["obb"] = {{"axes", matrix(p.box.axes)},
               {"min", vec(p.box.lo)},
@@ -64,6 +71,9 @@ nlohmann::ordered_json planJson(const Plan& plan, bool timings) {
   j["usable_mm"] = vec(plan.usable);
   j["mm_per_unit"] = plan.millimetresPerUnit;
   j["merge"] = toString(plan.merge);
+  if (plan.merge == MergeMode::Free)
+    j["free_merge_rule"] =
+        "a merged piece must translate out of the rest along a lattice axis (removable_along)";
   j["pieces_before"] = plan.piecesBefore;
   j["pieces_after"] = plan.pieces.size();
   j["lower_bound"] = plan.lowerBound;

@@ -11,6 +11,7 @@
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/sweep/decomposition.h>
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -22,7 +23,7 @@ namespace polyfab::fabrication {
 enum class MergeMode {
   None,  ///< keep the pieces (slivers are still merged)
   Box,   ///< every merged piece is a box on the lattice
-  Free   ///< any connected set of pieces that fits
+  Free   ///< any connected set of pieces that fits and is not interlocked (interlock.h)
 };
 const char* toString(MergeMode mode);
 /// @throw InputError for anything but "none", "box", "free".
@@ -50,7 +51,10 @@ struct PlannedPiece {
   bool fits = false;         ///< some orientation fits the usable volume
   double thickness = 0;      ///< mm: least extent along the cluster's lattice frame
   bool sliver = false;       ///< thinner than PlanOptions::minThickness (could not be merged)
-  Orientation orientation;   ///< chosen print orientation; pose includes the plate position
+  /// Free merges of several pieces: the lattice directions it can be taken out of the rest
+  /// along (Removability::freeDirections() bits); 0x3f (not checked) otherwise.
+  std::uint8_t freeDirections = 0x3f;
+  Orientation orientation;  ///< chosen print orientation; pose includes the plate position
   int plate = 0;
   PieceSoup mesh;  ///< assembled position, mm; neighbours are plan piece ids
 };
