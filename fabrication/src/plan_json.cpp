@@ -1,6 +1,7 @@
 // The plan's report section and its 3MF.
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/fabrication/threemf.h>
+#include <polyfab/io/error.h>
 
 #include <cmath>
 #include <cstdio>
@@ -108,14 +109,20 @@ Eigen::Vector3d plateOffset(const Plan& plan, int plate) {
 
 void writePlan3mf(const Plan& plan, const std::string& path) {
   std::vector<ThreeMfObject> objects;
-  for (const auto& p : plan.pieces) {
-    ThreeMfObject o;
-    o.name = pieceName(p.id);
-    o.points = plan.posedPoints(p.id);
-    o.triangles = p.mesh.triangles;
-    o.translation = plateOffset(plan, p.plate);
-    objects.push_back(std::move(o));
-  }
+  for (const auto& p : plan.pieces)
+    objects.push_back(ThreeMfObject(pieceName(p.id), plan.posedPoints(p.id), p.mesh.triangles)
+                          .at(plateOffset(plan, p.plate)));
+  write3mf(path, objects);
+}
+
+void writePlate3mf(const Plan& plan, int plate, const std::string& path) {
+  if (plate < 0 || plate >= plan.plates)
+    throw InputError("", 0, "plate " + std::to_string(plate) + " is not a plate of the plan",
+                     "give a plate from 0 to " + std::to_string(plan.plates - 1));
+  std::vector<ThreeMfObject> objects;
+  for (const auto& p : plan.pieces)
+    if (p.plate == plate)
+      objects.emplace_back(pieceName(p.id), plan.posedPoints(p.id), p.mesh.triangles);
   write3mf(path, objects);
 }
 

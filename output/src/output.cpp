@@ -1,10 +1,10 @@
+#include <polyfab/detail/memory.h>
 #include <polyfab/io/enum_names.h>
-#include <polyfab/output/layout.h>
-#include <polyfab/output/output.h>
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
-#include <polyfab/detail/memory.h>
 #include <polyfab/io/output_folder.h>
+#include <polyfab/output/layout.h>
+#include <polyfab/output/output.h>
 
 #include <algorithm>
 #include <cctype>
@@ -81,8 +81,8 @@ std::vector<int> pieceVertices(const mapping::PieceMesh& piece, std::vector<int>
 }
 
 // The points of @a ids, optionally translated; remap[ids[i]] = base + i.
-std::vector<Vector3d> compactPoints(const mapping::Pieces& pieces, const std::vector<int>& ids, int base,
-                                    std::vector<int>& remap, const Vector3d& shift) {
+std::vector<Vector3d> compactPoints(const mapping::Pieces& pieces, const std::vector<int>& ids,
+                                    int base, std::vector<int>& remap, const Vector3d& shift) {
   std::vector<Vector3d> points(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     remap[ids[i]] = base + int(i);
@@ -96,8 +96,10 @@ Vector3d boxCentre(const Vector3d& lo, const Vector3d& hi) { return 0.5 * (lo + 
 }  // namespace
 
 namespace {
-const io::EnumName<OutputFormat> kFormats[] = {
-    {OutputFormat::Obj, "obj"}, {OutputFormat::Stl, "stl"}, {OutputFormat::Ply, "ply"}};
+const io::EnumName<OutputFormat> kFormats[] = {{OutputFormat::Obj, "obj"},
+                                               {OutputFormat::Stl, "stl"},
+                                               {OutputFormat::Ply, "ply"},
+                                               {OutputFormat::ThreeMf, "3mf"}};
 }  // namespace
 
 const char* toString(OutputFormat format) { return io::enumToString(format, kFormats); }
@@ -152,7 +154,8 @@ std::vector<std::string> writePieces(const fs::path& outdir, const mapping::Piec
                                      const OutputOptions& options) {
   io::OutputFolder folder(outdir);  // removes the staging folder unless committed
   std::size_t written = 0;
-  const std::size_t totalFiles = (options.perPiece ? pieces.pieces.size() : 0) + 2;
+  const bool perPiece = options.perPiece && options.format != OutputFormat::ThreeMf;
+  const std::size_t totalFiles = (perPiece ? pieces.pieces.size() : 0) + 2;
   auto done = [&](const std::string& name) {
     ++written;
     if (options.progress && !options.progress(double(written) / double(totalFiles), name.c_str()))
@@ -166,7 +169,7 @@ std::vector<std::string> writePieces(const fs::path& outdir, const mapping::Piec
   for (const auto& piece : pieces.pieces) anyTriangles |= !piece.triangles.empty();
   FileFaces faces;
   faces.polygons = anyTriangles;
-  if (options.perPiece) {
+  if (perPiece) {
     for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
       const mapping::PieceMesh& piece = pieces.pieces[p];
       std::vector<Vector3d> pts = compactPoints(pieces, vertices[p], 0, remap, Vector3d::Zero());

@@ -1,4 +1,6 @@
 // writeOutputs: the output folder, written all or nothing.
+#include <polyfab/fabrication/soup.h>
+#include <polyfab/fabrication/threemf.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/io/output_folder.h>
 #include <polyfab/output/cuboids.h>
@@ -25,6 +27,18 @@ void writeJsonFile(const std::filesystem::path& path, const nlohmann::ordered_js
   io::writeFileAtomically(path, [&](std::ostream& out) { out << json.dump(2) << "\n"; });
 }
 
+// piece_NNN.3mf per mapped piece (model units taken as mm): its closed triangle surface.
+void writePieces3mf(const mapping::Pieces& pieces, io::OutputFolder& folder) {
+  for (std::size_t i = 0; i < pieces.pieces.size(); ++i) {
+    const int id = pieces.pieces[i].id;
+    fabrication::PieceSoup soup = fabrication::clusterSoup(pieces, {int(i)});
+    fabrication::write3mf(
+        folder.file(output::pieceFileName(id, output::OutputFormat::ThreeMf)).string(),
+        {fabrication::ThreeMfObject(output::pieceName(id), std::move(soup.points),
+                                    std::move(soup.triangles))});
+  }
+}
+
 // The plan's pieces as files (mm): in print pose with @c orient, else assembled.
 void writePlanPieces(const fabrication::Plan& plan, const std::filesystem::path& dir,
                      const OutputOptions& options) {
@@ -32,13 +46,19 @@ void writePlanPieces(const fabrication::Plan& plan, const std::filesystem::path&
   for (const auto& p : plan.pieces) {
     const std::vector<Eigen::Vector3d> points =
         options.orient ? plan.posedPoints(p.id) : p.mesh.points;
+    const std::filesystem::path file = dir / output::pieceFileName(p.id, options.pieces.format);
+    if (options.pieces.format == output::OutputFormat::ThreeMf) {
+      fabrication::write3mf(file.string(), {fabrication::ThreeMfObject(output::pieceName(p.id),
+                                                                       points, p.mesh.triangles)});
+      continue;
+    }
     std::vector<std::vector<int>> faces;
     faces.reserve(p.mesh.triangles.size());
     for (const auto& t : p.mesh.triangles) faces.push_back({t[0], t[1], t[2]});
     io::WriteOptions w;
     w.comment = output::pieceName(p.id) + " of the print plan, mm, " +
                 (options.orient ? "print pose" : "assembled");
-    io::writeMesh(dir / output::pieceFileName(p.id, options.pieces.format), points, faces, w);
+    io::writeMesh(file, points, faces, w);
   }
 }
 
@@ -58,6 +78,8 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
   if (result.reached == Stage::Pieces) {
     const auto start = Clock::now();
     output::writePieces(folder.staging(), result.mapped, options.pieces);
+    if (options.pieces.format == output::OutputFormat::ThreeMf && options.pieces.perPiece)
+      writePieces3mf(result.mapped, folder);
     const double ms = msSince(start);
     auto& pieces = report["pieces"];
     for (std::size_t i = 0; i < result.pieces.size(); ++i)
@@ -71,6 +93,13 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
     fabrication::writePlan3mf(*result.plan, folder.file(output::layout::kPlan3mf).string());
     writePlanPieces(*result.plan, folder.file(output::layout::kPlanFolder), options);
     report["print"]["piece_files"] = options.orient ? "print pose" : "assembled";
+    // One 3MF per plate: what a slicer takes as one job (pieces.3mf holds every plate).
+    auto& plates = report["print"]["plate_files"] = nlohmann::ordered_json::array();
+    for (int k = 0; k < result.plan->plates; ++k) {
+      const std::string name = output::layout::plateFileName(k);
+      fabrication::writePlate3mf(*result.plan, k, folder.file(name).string());
+      plates.push_back(name);
+    }
     addTiming("write_print", msSince(start));
   }
   // A bare mesh's cuboids live in its rotated lattice frame, which cuboids.obj cannot express.

@@ -5,6 +5,7 @@
 #include <polyfab/fabrication/threemf.h>
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/pieces.h>
+#include <polyfab/output/output.h>
 #include <polyfab/sweep/decomposition.h>
 #include <polyfab/vdbcore/lattice.h>
 #include <polyfab/vdbcore/pair.h>
@@ -17,6 +18,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <type_traits>
 
 #include "test_common.h"
 
@@ -196,8 +199,8 @@ TEST(Plan, ThreeMfRoundTripAndPrusaSlicer) {
   if (std::system("command -v prusa-slicer > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "prusa-slicer is not installed (apt-get install -y prusa-slicer); skipped";
   // Its own data folder: PrusaSlicer keeps a config folder that concurrent runs contend for.
-  const std::string command = "prusa-slicer --datadir '" + path + ".datadir' --info '" + path +
-                              "' 2>/dev/null";
+  const std::string command =
+      "prusa-slicer --datadir '" + path + ".datadir' --info '" + path + "' 2>/dev/null";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   ASSERT_TRUE(pipe);
   std::string out;
@@ -213,6 +216,75 @@ TEST(Plan, ThreeMfRoundTripAndPrusaSlicer) {
               std::string::npos)
         << p.id;
   EXPECT_EQ(out.find("manifold = no"), std::string::npos) << out;
+}
+
+// ThreeMfObject is not an aggregate: {name, points, triangles, {}} (which left the Eigen
+// translation uninitialised) no longer compiles, and the constructors zero it.
+static_assert(!std::is_aggregate_v<fab::ThreeMfObject>);
+static_assert(
+    !std::is_constructible_v<fab::ThreeMfObject, std::string, std::vector<Eigen::Vector3d>,
+                             std::vector<std::array<int, 3>>, Eigen::Vector3d>);
+
+TEST(Plan, ThreeMfObjectStartsAtTheOrigin) {
+  EXPECT_EQ(fab::ThreeMfObject().translation, Eigen::Vector3d::Zero());
+  const fab::ThreeMfObject o("p", {Eigen::Vector3d(1, 2, 3)}, {});
+  EXPECT_EQ(o.translation, Eigen::Vector3d::Zero());
+  EXPECT_EQ(fab::ThreeMfObject(o).at(Eigen::Vector3d(4, 5, 6)).translation,
+            Eigen::Vector3d(4, 5, 6));
+}
+
+// One plate a file: its pieces in print pose at their bed places, which PrusaSlicer slices on a
+// bed of the printer's size without moving them (every extrusion inside the bed).
+TEST(Plan, PlateFileSlicesOnThePrinterBed) {
+  const Mapped m = exampleMapped("u");
+  const fab::Plan plan = fab::makePlan(m.pieces, m.decomposition, options300());
+  ASSERT_GE(plan.plates, 1);
+  TempDir dir;
+  const std::string path = (dir / "plate_01.3mf").string();
+  fab::writePlate3mf(plan, 0, path);
+  EXPECT_THROW(fab::writePlate3mf(plan, plan.plates, path + ".x"), InputError);
+  const auto objects = fab::read3mf(path);
+  std::size_t onPlate = 0;
+  for (const auto& p : plan.pieces) {
+    if (p.plate != 0) continue;
+    ASSERT_LT(onPlate, objects.size());
+    const auto& o = objects[onPlate++];
+    EXPECT_EQ(o.name, polyfab::output::pieceName(p.id));
+    EXPECT_EQ(o.translation, Eigen::Vector3d::Zero());
+    const auto posed = plan.posedPoints(p.id);
+    ASSERT_EQ(o.points.size(), posed.size());
+    for (std::size_t i = 0; i < posed.size(); ++i)
+      EXPECT_LE((o.points[i] - posed[i]).lpNorm<Eigen::Infinity>(), 1e-4);
+  }
+  EXPECT_EQ(onPlate, objects.size());
+
+  if (std::system("command -v prusa-slicer > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "prusa-slicer is not installed (apt-get install -y prusa-slicer); skipped";
+  const Eigen::Vector3d bed = plan.printer.size;
+  char shape[160];
+  std::snprintf(shape, sizeof shape, "0x0,%gx0,%gx%g,0x%g --max-print-height %g", bed.x(), bed.x(),
+                bed.y(), bed.y(), bed.z());
+  const std::string gcode = (dir / "plate_01.gcode").string();
+  const std::string command = "prusa-slicer --datadir '" + gcode + ".datadir' --export-gcode " +
+                              "--dont-arrange --bed-shape " + shape + " --output '" + gcode +
+                              "' '" + path + "' > '" + gcode + ".log' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command << "\n" << readText(gcode + ".log");
+  std::istringstream text(readText(gcode));
+  std::string line;
+  std::size_t moves = 0;
+  while (std::getline(text, line)) {
+    if (line.rfind("G1 ", 0) != 0) continue;
+    std::istringstream words(line.substr(3));
+    std::string w;
+    while (words >> w && w[0] != ';')
+      if (w[0] == 'X' || w[0] == 'Y') {
+        const double v = std::stod(w.substr(1));
+        EXPECT_GE(v, 0) << line;
+        EXPECT_LE(v, w[0] == 'X' ? bed.x() : bed.y()) << line;
+        ++moves;
+      }
+  }
+  EXPECT_GT(moves, 1000u);
 }
 
 TEST(Plan, BadOptionsAreInputErrors) {
@@ -277,7 +349,8 @@ namespace {
 // Total filament (mm) PrusaSlicer uses for one 3MF with supports on, or -1 when it fails.
 double slicedFilament(const std::string& path, const std::string& gcode) {
   const std::string command =
-      "prusa-slicer --datadir '" + gcode + ".datadir' --export-gcode --support-material "
+      "prusa-slicer --datadir '" + gcode +
+      ".datadir' --export-gcode --support-material "
       "--support-material-auto "
       "--bed-shape 0x0,1000x0,1000x1000,0x1000 --max-print-height 1000 --dont-arrange "
       "--output '" +
@@ -301,8 +374,6 @@ TEST(PlanSlicer, OrientedPiecesUseNoMoreSupportThanAssembled) {
   double oriented = 0, assembled = 0;
   for (const auto& p : plan.pieces) {
     // Each piece alone, in its print pose and in its assembled orientation (moved onto the bed).
-    // No translation given: an explicit {} would leave the Eigen vector uninitialised (its
-    // default member initializer only applies when the member is omitted).
     fab::ThreeMfObject o{"piece", plan.posedPoints(p.id), p.mesh.triangles};
     fab::ThreeMfObject a{"piece", p.mesh.points, p.mesh.triangles};
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
-#include <polyfab/output/output.h>
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
+#include <polyfab/output/output.h>
 
 #include <Eigen/Dense>
 #include <set>
@@ -13,9 +13,9 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 using polyfab::mapping::FaceTag;
+using polyfab::mapping::Pieces;
 using polyfab::output::OutputFormat;
 using polyfab::output::OutputOptions;
-using polyfab::mapping::Pieces;
 using polyfab::output::writePieces;
 
 // Two unit cubes side by side (x in [0,1] and [1,2]) over shared vertices; `mirrored` mirrors
@@ -101,7 +101,9 @@ TEST(WritePieces, NamesAndColours) {
   EXPECT_NE(polyfab::output::pieceColor(0), polyfab::output::pieceColor(1));
   EXPECT_EQ(polyfab::output::pieceColor(5), polyfab::output::pieceColor(5));
   EXPECT_EQ(polyfab::output::outputFormatFromString("PLY"), OutputFormat::Ply);
-  EXPECT_THROW(polyfab::output::outputFormatFromString("3mf"), polyfab::InputError);
+  EXPECT_EQ(polyfab::output::outputFormatFromString("3MF"), OutputFormat::ThreeMf);
+  EXPECT_EQ(polyfab::output::pieceFileName(3, OutputFormat::ThreeMf), "piece_003.3mf");
+  EXPECT_THROW(polyfab::output::outputFormatFromString("amf"), polyfab::InputError);
 }
 
 TEST(WritePieces, AnUnwritableFolderThrowsAndLeavesNothing) {

@@ -1,5 +1,6 @@
 // The polyfab command line as a user meets it: exit codes, one-line errors, reports, files.
 #include <gtest/gtest.h>
+#include <polyfab/fabrication/threemf.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -249,12 +250,18 @@ TEST(Cli, FailedRunsLeaveNoOutput) {
 TEST(Cli, FormatsAndVolumePairs) {
   Example u;
   TempDir out;
-  for (const char* format : {"stl", "ply"}) {
+  for (const char* format : {"stl", "ply", "3mf"}) {
     auto r = runCli(
         {"decompose", u.model, u.polycube, "-o", (out / format).string(), "-f", format, "-q"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(fs::is_regular_file(out / format / (std::string("piece_000.") + format)));
   }
+  // A 3MF piece file: one object, the piece's closed triangle surface.
+  const auto objects = polyfab::fabrication::read3mf((out / "3mf" / "piece_000.3mf").string());
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_EQ(objects[0].name, "piece_000");
+  EXPECT_GE(objects[0].triangles.size(), 12u);
+  EXPECT_EQ(readJson(out / "3mf" / "report.json")["pieces"][0]["file"], "piece_000.3mf");
   const std::string tetModel = (u.dir / "u_model.vtk").string(),
                     tetPolycube = (u.dir / "u_polycube.vtk").string();
   auto r = runCli({"decompose", tetModel, tetPolycube, "-o", (out / "tets").string(), "-q",
@@ -359,6 +366,13 @@ TEST(Cli, PrinterPlansThePrint) {
               "--model-size", "300", "--no-timings", "-q", "-j", "1"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(readText(dir / "pieces.3mf"), readText(again / "pieces.3mf"));
+  // One 3MF per plate, listed in the report, the same bytes on any thread count.
+  ASSERT_EQ(print["plate_files"].size(), print["plates"].get<std::size_t>());
+  for (const auto& name : print["plate_files"]) {
+    EXPECT_TRUE(fs::is_regular_file(dir / name.get<std::string>())) << name;
+    EXPECT_EQ(readText(dir / name.get<std::string>()), readText(again / name.get<std::string>()));
+  }
+  EXPECT_EQ(print["plate_files"][0], "print/plate_01.3mf");
   // --orient: the piece files in print pose, on the bed (z >= 0, touching z = 0).
   const fs::path oriented = out / "oriented";
   r = runCli({"decompose", u.model, u.polycube, "-o", oriented.string(), "--printer", "180x180x180",

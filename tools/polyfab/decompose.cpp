@@ -190,7 +190,7 @@ Runner addDecomposeCommand(CLI::App& app) {
   app.add_option("--interfaces", args->interfaces,
                  "smooth: volume map or harmonic extension; planar: flattened cut faces")
       ->capture_default_str();
-  app.add_option("-f,--format", args->format, "Per-piece files: obj, stl or ply")
+  app.add_option("-f,--format", args->format, "Per-piece files: obj, stl, ply or 3mf")
       ->capture_default_str();
   app.add_option("--explode", args->explode,
                  "Exploded view offset, relative to the distance from "

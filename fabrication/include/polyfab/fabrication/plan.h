@@ -105,4 +105,10 @@ void writePlan3mf(const Plan& plan, const std::string& path);
 /// @brief The plate offset writePlan3mf() uses.
 Eigen::Vector3d plateOffset(const Plan& plan, int plate);
 
+/// @brief Write one plate's 3MF: object piece_NNN per plan piece on @a plate, in its print pose
+///        at its place on the bed (build items untranslated), so that a slicer takes the file as
+///        one job on a bed of the printer's size.
+/// @throw InputError when @a plate is not a plate of the plan; IoError when writing fails.
+void writePlate3mf(const Plan& plan, int plate, const std::string& path);
+
 }  // namespace polyfab::fabrication

@@ -6,16 +6,37 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace polyfab::fabrication {
 
 /// @brief One object of the 3MF and its build item.
+///
+/// Not an aggregate on purpose: brace-initialising the translation with an explicit {} would
+/// value-initialise the Eigen vector through its default constructor, which leaves it
+/// uninitialised (the member's own default only applies when it is omitted). The constructors
+/// always set it: zero, or the given vector through at().
 struct ThreeMfObject {
-  std::string name;                                       ///< e.g. "piece_007"
-  std::vector<Eigen::Vector3d> points;                    ///< mm, stored as float
-  std::vector<std::array<int, 3>> triangles;              ///< outward
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< of the build item (stored as float)
+  std::string name;                           ///< e.g. "piece_007"
+  std::vector<Eigen::Vector3d> points;        ///< mm, stored as float
+  std::vector<std::array<int, 3>> triangles;  ///< outward
+  Eigen::Vector3d translation;                ///< of the build item (stored as float)
+
+  /// An empty object at the origin.
+  ThreeMfObject() : translation(Eigen::Vector3d::Zero()) {}
+  /// A mesh whose build item is at the origin (see at()).
+  ThreeMfObject(std::string objectName, std::vector<Eigen::Vector3d> objectPoints,
+                std::vector<std::array<int, 3>> objectTriangles)
+      : name(std::move(objectName)),
+        points(std::move(objectPoints)),
+        triangles(std::move(objectTriangles)),
+        translation(Eigen::Vector3d::Zero()) {}
+  /// Move the build item to @a offset.
+  ThreeMfObject& at(const Eigen::Vector3d& offset) {
+    translation = offset;
+    return *this;
+  }
 };
 
 /// @brief The lib3mf interface version, e.g. "1.8.1".

@@ -11,11 +11,14 @@
 
 namespace polyfab::output {
 
-enum class OutputFormat { Obj, Stl, Ply };
+/// @brief Format of the per-piece files. ThreeMf (triangles, lib3mf) is written by the facade
+///        (polyfab::writeOutputs(), through fabrication/threemf.h): writePieces() leaves its
+///        per-piece files out.
+enum class OutputFormat { Obj, Stl, Ply, ThreeMf };
 
-/// @brief "obj", "stl" or "ply".
+/// @brief "obj", "stl", "ply" or "3mf".
 const char* toString(OutputFormat format);
-/// @throw InputError for anything but "obj", "stl", "ply" (case-insensitive).
+/// @throw InputError for anything but "obj", "stl", "ply", "3mf" (case-insensitive).
 OutputFormat outputFormatFromString(const std::string& name);
 
 /// @brief Options of writePieces().
@@ -24,7 +27,7 @@ struct OutputOptions {
   /// exploded.obj moves every piece by explode * (piece centre - model centre), both the centres
   /// of bounding boxes. Default 0.3.
   double explode = 0.3;
-  bool perPiece = true;  ///< write piece_NNN.<format>
+  bool perPiece = true;  ///< write piece_NNN.<format> (not for ThreeMf, see OutputFormat)
   /// Called after each file is written (fraction, file name); false cancels (nothing is kept).
   polyfab::Progress progress;
 };
@@ -49,7 +52,8 @@ Eigen::Vector3f pieceColor(int id);
 /// @return the names of the files written (with the writers' side files, e.g. .mtl), sorted.
 /// @throw IoError naming the path that failed; Cancelled when the progress callback says stop.
 ///        In both cases nothing new remains in @a outdir.
-std::vector<std::string> writePieces(const std::filesystem::path& outdir, const mapping::Pieces& pieces,
+std::vector<std::string> writePieces(const std::filesystem::path& outdir,
+                                     const mapping::Pieces& pieces,
                                      const OutputOptions& options = {});
 
 }  // namespace polyfab::output
