@@ -140,6 +140,9 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
     all.push_back(poseFor(hull, d, usable, options));  // "-z": the frame's -z side down
     all.back().base = axisNames[k];
   }
+  // As modelled (the assembled z up), turned about z only: what a user would print by default.
+  all.push_back(poseFor(hull, -Eigen::Vector3d::UnitZ(), usable, options));
+  all.back().base = "assembled";
   if (box && box->fits)
     for (bool flip : {false, true}) all.push_back(boxPose(hull, *box, flip, usable, options));
   const SupportScene scene(estimator, soup.points, soup.triangles);

@@ -71,7 +71,7 @@ TEST(Orient, BoxLiesFlatWithoutSupport) {
   options.clearance = 1;
   const fab::Orientation o = fab::chooseOrientation(
       box, Eigen::Matrix3d::Identity(), Vector3d(100, 80, 60), est, options, nullptr, &all);
-  EXPECT_EQ(all.size(), 6u);
+  EXPECT_EQ(all.size(), 7u);  // six frame axes and the assembled pose
   for (const auto& c : all) EXPECT_EQ(c.support.area, 0) << c.base;
   EXPECT_TRUE(o.fits);
   EXPECT_NEAR(o.size.x(), 40, 1e-9);  // long side along the bed's long side

@@ -76,7 +76,9 @@ class SupportScene {
 
 /// @brief One candidate orientation.
 struct Orientation {
-  std::string base;  ///< "interface:N" (cut face to cluster N down) or "+x" ... "-z" (frame axis)
+  /// "interface:N" (cut face to cluster N down), "+x" ... "-z" (frame axis), "assembled" (the
+  /// model's own z up) or "box" / "box-flipped" (the fitting box's pose)
+  std::string base;
   Eigen::Vector3d down = Eigen::Vector3d::Zero();  ///< the assembled direction that points down
   Pose pose;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< posed bounding box, mm
