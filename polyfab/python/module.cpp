@@ -1,4 +1,6 @@
 // The polyfab Python module: the facade with keyword options, numpy arrays out and in.
+#include <polyfab/fabrication/plan.h>
+#include <polyfab/fabrication/printer.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/polyfab.h>
 #include <polyfab/vdbcore/version.h>
@@ -7,6 +9,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +34,32 @@ struct Keywords {
   std::string interfaces = "smooth";
   int threads = 0;
   std::string skin = "auto";
+  // The print plan (as the CLI's --printer ...): runs when printer is given.
+  std::string printer;
+  std::string units = "mm";
+  double modelSize = 0;
+  double clearance = 1;
+  std::string merge = "free";
+  double minThickness = 3;
+  double overhang = 45;
+
+  std::optional<fabrication::PlanOptions> plan() const {
+    if (printer.empty()) return std::nullopt;
+    fabrication::PlanOptions p;
+    p.printer = fabrication::parsePrinter(printer);
+    fabrication::unitScale(units);  // reject unknown units even with a model size
+    p.scale.units = units;
+    if (modelSize < 0 || !std::isfinite(modelSize))
+      throw InputError("", 0, "model_size must be a positive length in mm",
+                       "give e.g. model_size=300");
+    p.scale.modelSize = modelSize;
+    p.clearance = clearance;
+    p.merge = fabrication::mergeModeFromString(merge);
+    p.minThickness = minThickness;
+    p.support.overhangDegrees = overhang;
+    fabrication::usableVolume(p.printer, p.clearance);  // a clearance that leaves room
+    return p;
+  }
 
   Options options() const {
     Options o;
@@ -49,6 +78,10 @@ struct Keywords {
         interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
     o.threads = threads;
     o.mapping.skin = mapping::skinModeFromString(skin);
+    o.print = plan();
+    if (o.print && o.until != Stage::Pieces)
+      throw InputError("", 0, "printer plans the pieces, so it needs until='pieces'",
+                       "leave until out or give until='pieces'");
     return o;
   }
 };
@@ -58,20 +91,45 @@ Keywords keywords(const py::kwargs& kwargs) {
   Keywords k;
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::cast<std::string>(key);
-    if (name == "cuts") k.cuts = py::cast<std::string>(value);
-    else if (name == "resolution") k.resolution = py::cast<int>(value);
-    else if (name == "scale") k.scale = py::cast<double>(value);
-    else if (name == "snap_tolerance") k.snapTolerance = py::cast<double>(value);
-    else if (name == "align_tolerance") k.alignTolerance = py::cast<double>(value);
-    else if (name == "until") k.until = py::cast<std::string>(value);
-    else if (name == "quad_size") k.quadSize = py::cast<int>(value);
-    else if (name == "interfaces") k.interfaces = py::cast<std::string>(value);
-    else if (name == "threads") k.threads = py::cast<int>(value);
-    else if (name == "skin") k.skin = py::cast<std::string>(value);
+    if (name == "cuts")
+      k.cuts = py::cast<std::string>(value);
+    else if (name == "resolution")
+      k.resolution = py::cast<int>(value);
+    else if (name == "scale")
+      k.scale = py::cast<double>(value);
+    else if (name == "snap_tolerance")
+      k.snapTolerance = py::cast<double>(value);
+    else if (name == "align_tolerance")
+      k.alignTolerance = py::cast<double>(value);
+    else if (name == "until")
+      k.until = py::cast<std::string>(value);
+    else if (name == "quad_size")
+      k.quadSize = py::cast<int>(value);
+    else if (name == "interfaces")
+      k.interfaces = py::cast<std::string>(value);
+    else if (name == "threads")
+      k.threads = py::cast<int>(value);
+    else if (name == "skin")
+      k.skin = py::cast<std::string>(value);
+    else if (name == "printer")
+      k.printer = py::cast<std::string>(value);
+    else if (name == "units")
+      k.units = py::cast<std::string>(value);
+    else if (name == "model_size")
+      k.modelSize = py::cast<double>(value);
+    else if (name == "clearance")
+      k.clearance = py::cast<double>(value);
+    else if (name == "merge")
+      k.merge = py::cast<std::string>(value);
+    else if (name == "min_thickness")
+      k.minThickness = py::cast<double>(value);
+    else if (name == "overhang")
+      k.overhang = py::cast<double>(value);
     else
       throw InputError("", 0, "unknown keyword '" + name + "'",
                        "use cuts, resolution, scale, snap_tolerance, align_tolerance, until, "
-                       "quad_size, interfaces, threads or skin");
+                       "quad_size, interfaces, threads, skin, printer, units, model_size, "
+                       "clearance, merge, min_thickness or overhang");
   }
   return k;
 }
@@ -79,7 +137,11 @@ Keywords keywords(const py::kwargs& kwargs) {
 const char* kKeywordDoc =
     "Keywords: cuts ('paper', 'local', 'minimal'), resolution (0 = automatic), scale, "
     "snap_tolerance, align_tolerance, until ('lattice', 'cuboids', 'pieces'), quad_size, "
-    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice').";
+    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice'). "
+    "Print plan (runs when printer is given): printer ('WxDxH' in mm or 'prusa-mk4', "
+    "'prusa-mini', 'bambu-x1', 'ender3', 'voron-350'), units ('mm', 'cm', 'm', 'in'), "
+    "model_size (mm of the longest side), clearance (mm, default 1), merge ('free', 'box', "
+    "'none'), min_thickness (mm, default 3), overhang (degrees, default 45).";
 
 /// A copy of @a rows x 3 values as a numpy array of shape (rows, 3).
 template <class T, class RowT>
@@ -143,9 +205,26 @@ py::dict counts(const Result& r) {
   return d;
 }
 
+/// The plan's counts, or None without a printer.
+py::object planSummary(const Result& r) {
+  if (!r.plan) return py::none();
+  const fabrication::Plan& p = *r.plan;
+  py::dict d;
+  d["pieces_before"] = p.piecesBefore;
+  d["pieces_after"] = p.pieces.size();
+  d["lower_bound"] = p.lowerBound;
+  d["plates"] = p.plates;
+  d["proven_optimal"] = p.exact;
+  d["slivers"] = p.slivers;
+  d["unfitting"] = p.unfitting;
+  d["mm_per_unit"] = p.millimetresPerUnit;
+  return std::move(d);
+}
+
 void write(const Shared& r, const std::filesystem::path& outdir, const std::string& format,
-           double explode, bool timings, bool preview) {
+           double explode, bool timings, bool preview, bool orient) {
   OutputOptions o;
+  o.orient = orient;
   o.pieces.format = output::outputFormatFromString(format);
   o.pieces.explode = explode;
   o.timings = timings;
@@ -235,8 +314,15 @@ void bind(py::module_& m) {
            "The report.json content as a JSON string")
       .def("write", &write, py::arg("outdir"), py::kw_only(), py::arg("format") = "obj",
            py::arg("explode") = 0.3, py::arg("timings") = true, py::arg("preview") = false,
+           py::arg("orient") = false,
            "Write the output folder (piece files, pieces.obj, exploded.obj, cuboids.obj, "
-           "report.json), all or nothing")
+           "report.json; with a print plan pieces.3mf, print/piece_NNN.<format> and "
+           "print/plate_NN.3mf, the piece files in print pose when orient), all or nothing. "
+           "format: 'obj', 'stl', 'ply' or '3mf'.")
+      .def_property_readonly("plan", &planSummary,
+                             "The print plan's counts (pieces_before, pieces_after, lower_bound, "
+                             "plates, proven_optimal, slivers, unfitting, mm_per_unit), or None "
+                             "without a printer; the whole plan is in report()'s 'print'")
       .def("__repr__", [](const Result& r) {
         const Counts c = r.counts();
         return "<polyfab.Result " + std::to_string(c.pieces) + " pieces (" +

@@ -94,3 +94,25 @@ def test_until_cuboids_has_counts_but_no_pieces(good_u):
     r = polyfab.decompose(*good_u, until="cuboids")
     assert r.counts["pieces"] == 5
     assert r.pieces == []
+
+
+def test_print_plan_keywords(good_u, tmp_path):
+    m, p = good_u
+    r = polyfab.decompose(m, p, printer="180x180x180", model_size=300, merge="free")
+    plan = r.plan
+    assert plan is not None
+    assert plan["pieces_before"] == r.counts["pieces"]
+    assert plan["lower_bound"] <= plan["pieces_after"] <= plan["pieces_before"]
+    assert plan["unfitting"] == []
+    report = json.loads(r.report(timings=False))
+    assert report["print"]["pieces_after"] == plan["pieces_after"]
+    r.write(str(tmp_path / "out"), format="3mf", orient=True)
+    files = os.listdir(tmp_path / "out" / "print")
+    assert "plate_01.3mf" in files and "piece_000.3mf" in files
+    assert polyfab.decompose(m, p).plan is None  # no printer, no plan
+    with pytest.raises(polyfab.InputError, match="printer"):
+        polyfab.decompose(m, p, printer="prusa")
+    with pytest.raises(polyfab.InputError, match="merge"):
+        polyfab.decompose(m, p, printer="prusa-mk4", merge="glue")
+    with pytest.raises(polyfab.InputError, match="until"):
+        polyfab.decompose(m, p, printer="prusa-mk4", until="cuboids")
