@@ -242,25 +242,24 @@ std::vector<std::vector<int>> improve(const MergeGraph& graph, const ClusterTest
 Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test) {
   if (graph.size() == 0) return {};
   // Starts: agglomeration, and region growing from the largest node, from a peripheral node
-  // (last in breadth-first order from node 0), from the far end of that one, and from the
-  // leaves (fewest neighbours first, larger first among equals: each end, e.g. a finger, then
-  // takes its share of what it hangs on instead of being left alone by a grown centre).
+  // (last in breadth-first order from node 0) and from the leaves (fewest neighbours first,
+  // larger first among equals: each end, e.g. a finger, then takes its share of what it hangs on
+  // instead of being left alone by a grown centre).
   std::vector<int> byVolume(graph.size());
   std::iota(byVolume.begin(), byVolume.end(), 0);
   std::stable_sort(byVolume.begin(), byVolume.end(),
                    [&](int a, int b) { return graph.volume[a] > graph.volume[b]; });
   const std::vector<int> fromZero = bfsOrder(graph, 0);
   const std::vector<int> fromEnd = bfsOrder(graph, fromZero.back());
-  const std::vector<int> fromOther = bfsOrder(graph, fromEnd.back());
   const auto nb = neighbourLists(graph);
   std::vector<int> leavesFirst = byVolume;
   std::stable_sort(leavesFirst.begin(), leavesFirst.end(),
                    [&](int a, int b) { return nb[a].size() < nb[b].size(); });
-  const std::vector<int>* orders[4] = {&byVolume, &fromEnd, &fromOther, &leavesFirst};
+  const std::vector<int>* orders[3] = {&byVolume, &fromEnd, &leavesFirst};
   // The starts run concurrently (the test must be thread-safe); the best is taken in start
   // order, so the result does not depend on the threads.
-  std::vector<Partition> results(5);
-  tbb::parallel_for(0, 5, [&](int k) {
+  std::vector<Partition> results(4);
+  tbb::parallel_for(0, 4, [&](int k) {
     std::vector<std::vector<int>> start =
         k == 0 ? agglomerate(graph, test) : growRegions(graph, test, *orders[k - 1]);
     results[std::size_t(k)] = makePartition(graph, test, improve(graph, test, std::move(start)));

@@ -55,11 +55,11 @@ struct MergeOptions {
 Partition makePartition(const MergeGraph& graph, const ClusterTest& test,
                         std::vector<std::vector<int>> clusters);
 
-/// @brief Five starts, run concurrently: greedy agglomeration (pairs by shared area over the
+/// @brief Four starts, run concurrently: greedy agglomeration (pairs by shared area over the
 ///        smaller part's volume^(2/3), tested when popped) and region growing from the largest
-///        node, a peripheral node, the far end from it and the leaves (fewest neighbours first);
-///        each then improved by local moves that empty a cluster into its neighbours. The best in
-///        start order wins.
+///        node, from a peripheral node and from the leaves (fewest neighbours first); each then
+///        improved by local moves that empty a cluster into its neighbours. The best in start
+///        order wins.
 Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test);
 
 /// @brief Branch and bound over connected clusters containing the lowest unassigned node, started
