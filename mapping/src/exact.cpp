@@ -1,7 +1,7 @@
-#include <polyfab/io/enum_names.h>
-#include <polyfab/mapping/checks.h>
 #include <polyfab/detail/union_find.h>
+#include <polyfab/io/enum_names.h>
 #include <polyfab/io/error.h>
+#include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/exact.h>
 
 #include <Eigen/Geometry>
@@ -12,6 +12,7 @@
 #include "clip.h"
 #include "exact_interfaces.h"
 #include "piece_common.h"
+#include "untangle.h"
 
 namespace polyfab::mapping {
 
@@ -53,6 +54,14 @@ class CellPieces {
     const int i = int(std::lower_bound(p.begin(), p.end(), c) - p.begin());
     return side < 0 ? i - 1 : (i < int(p.size()) && p[i] == c ? i : i - 1);
   }
+  /// cellAt(), kept within the cells of the fragment's slab between the cut planes @a cuts
+  /// (the slab comes from exact signs; a centroid within rounding of a cut plane does not).
+  int cellIn(int axis, double x, int slab, const std::vector<double>& cuts) const {
+    int cell = cellAt(axis, x);
+    if (slab > 0) cell = std::max(cell, cellBeside(axis, cuts[slab - 1], 1));
+    if (slab < int(cuts.size())) cell = std::min(cell, cellBeside(axis, cuts[slab], -1));
+    return cell;
+  }
   int piece(const Eigen::Vector3i& cell) const {
     if (!mLattice.inside(cell[0], cell[1], cell[2])) return -1;
     const int label = mDecomposition.cellLabel[mLattice.cellIndex(cell[0], cell[1], cell[2])];
@@ -82,13 +91,18 @@ Vector3d centroid(const std::vector<int>& polygon, const std::vector<ClipVertex>
 }
 
 // Inward direction of a boundary triangle: axis and sign of its outward normal (sign 0 when
-// the triangle has no area).
-std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube, int t) {
+// the triangle has no area). A charted triangle faces its chart's way (the pair's own polycube
+// normal), also where snapping turned it over or flattened it: the model triangle it maps to
+// is real surface, inside on that side.
+std::pair<int, int> outwardAxis(const vdbcore::MeshPair& pair,
+                                const vdbcore::SnappedPolycube& polycube,
+                                const std::vector<Vector3d>& points, int t) {
   const auto& tri = polycube.triangles[t];
-  const Vector3d n = (polycube.points[tri[1]] - polycube.points[tri[0]])
-                         .cross(polycube.points[tri[2]] - polycube.points[tri[0]]);
+  const bool charted = polycube.trianglePlane[t] >= 0;
+  const std::vector<Vector3d>& P = charted ? pair.polycubePoints : points;
+  const Vector3d n = (P[tri[1]] - P[tri[0]]).cross(P[tri[2]] - P[tri[0]]);
   int axis = 0;
-  if (polycube.trianglePlane[t] >= 0) {
+  if (charted) {
     axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
   } else {
     n.cwiseAbs().maxCoeff(&axis);
@@ -98,8 +112,9 @@ std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube, int t)
 
 // The piece of the cell just inside the surface at a skin fragment (-1 when it is outside).
 int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
-              const vdbcore::SnappedPolycube& polycube, const CellPieces& cells) {
-  const auto [axis, side] = outwardAxis(polycube, f.element);
+              const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+              const std::vector<Vector3d>& points, const CellPieces& cells) {
+  const auto [axis, side] = outwardAxis(pair, polycube, points, f.element);
   const Vector3d c = centroid(f.polygon, vertices);
   Eigen::Vector3i cell;
   for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
@@ -170,11 +185,16 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   std::array<std::vector<double>, 3> planes;
   for (int a = 0; a < 3; ++a)
     planes[a].assign(decomposition.cutPlanes[a].begin(), decomposition.cutPlanes[a].end());
-  detail::PlaneClipper clipper(polycube.points, planes);
+  // The polycube with the elements snapping turned over turned back (same planes and cells).
+  detail::Untangled untangled = detail::untangle(pair, polycube);
+  detail::PlaneClipper clipper(untangled.points, planes);
 
   Pieces pieces;
   pieces.mirrored = pair.report.modelMirrored;
   pieces.skin = SkinMode::Exact;
+  pieces.exact.turnedElements = untangled.turnedBefore;
+  pieces.exact.turnedAfterUntangling = untangled.turnedAfter;
+  pieces.exact.untangledVertices = untangled.movedVertices;
   pieces.pieces.resize(groups.size());
   for (std::size_t p = 0; p < groups.size(); ++p) {
     pieces.pieces[p].id = int(p);
@@ -204,7 +224,8 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
     clipper.clipTriangle(int(t), polycube.triangles[t], frags);
   std::vector<int> skinPieces(frags.size());
   for (std::size_t f = 0; f < frags.size(); ++f)
-    skinPieces[f] = skinPiece(frags[f], clipper.vertices(), polycube, cells);
+    skinPieces[f] =
+        skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
   labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled);
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);
@@ -225,7 +246,9 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
         const Vector3d c = centroid(f.polygon, clipper.vertices());
         const double value = planes[f.sectionAxis][f.sectionPlane];
         Eigen::Vector3i low, high;
-        for (int a = 0; a < 3; ++a) low[a] = high[a] = cells.cellAt(a, c[a]);
+        // Within the fragment's slab: a sliver along a cut line has its centroid within
+        // rounding of the other plane (cherchi2016 bunny at R = 1024).
+        for (int a = 0; a < 3; ++a) low[a] = high[a] = cells.cellIn(a, c[a], f.slab[a], planes[a]);
         low[f.sectionAxis] = cells.cellBeside(f.sectionAxis, value, -1);
         high[f.sectionAxis] = cells.cellBeside(f.sectionAxis, value, 1);
         const int a = cells.piece(low), b = cells.piece(high);
@@ -283,10 +306,9 @@ const io::EnumName<SkinMode> kSkinModes[] = {
 
 /// Why exact pieces cannot stand (empty when they can): pieces that are not closed balls, or
 /// fragments and planes the exact mapping could not place.
-std::string exactDefects(const Pieces& pieces) {
+std::string exactDefects(const Pieces& pieces, const std::vector<PieceCheck>& checks) {
   std::size_t open = 0;
   int first = -1;
-  const std::vector<PieceCheck> checks = checkPieces(pieces);
   for (std::size_t i = 0; i < checks.size(); ++i)
     if (!checks[i].isBall()) {
       if (open++ == 0) first = pieces.pieces[i].id;
@@ -310,7 +332,9 @@ SkinMode skinModeFromString(const std::string& name) {
 
 Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
-               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options) {
+               const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options,
+               std::vector<PieceCheck>* checks) {
+  if (checks) checks->clear();
   if (options.skin == SkinMode::Lattice)
     return mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   ExactOptions exact;
@@ -319,8 +343,12 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   exact.progress = options.progress;
   Pieces pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
   if (options.skin == SkinMode::Exact) return pieces;
-  const std::string why = exactDefects(pieces);
-  if (why.empty()) return pieces;
+  std::vector<PieceCheck> found = checkPieces(pieces);
+  const std::string why = exactDefects(pieces, found);
+  if (why.empty()) {
+    if (checks) *checks = std::move(found);
+    return pieces;
+  }
   Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   resampled.skinFallback = why;
   return resampled;

@@ -36,11 +36,13 @@ struct ExactRun {
 };
 
 ExactRun run(vdb::MeshPair pair, sweep::CutMode mode, double scale,
-             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth) {
+             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth,
+             int resolution = 0) {
   ExactRun r;
   r.pair = std::move(pair);
   vdb::SnapOptions so;
   so.scale = scale;
+  so.resolution = resolution;
   r.polycube = vdb::snapPolycube(r.pair, so);
   r.lattice = vdb::rasterize(r.polycube);
   sweep::SweepOptions sw;
@@ -172,10 +174,12 @@ TEST(Exact, SameBytesForAnyThreadCount) {
 }
 
 // The real pairs of ../shared/data: volume pairs must close; report the rest.
-void realPair(const std::string& model, const std::string& polycube, bool requireBalls) {
+void realPair(const std::string& model, const std::string& polycube, bool requireBalls,
+              mapping::ExactStats* stats = nullptr, int resolution = 0) {
   const auto m = polyfab::test::sharedData(model), p = polyfab::test::sharedData(polycube);
   if (m.empty() || p.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
-  ExactRun r = run(vdb::loadPair(m, p), sweep::CutMode::Paper, 0);
+  ExactRun r = run(vdb::loadPair(m, p), sweep::CutMode::Paper, 0, mapping::InterfaceMode::Smooth,
+                   resolution);
   std::cout << "[ exact    ] inverted tets " << r.pieces.exact.invertedTets << ", unlabelled "
             << r.pieces.exact.unlabelled << ", unsplit " << r.pieces.exact.unsplitPolygons
             << ", singular " << r.pieces.exact.singularCrossings << ", failed planes "
@@ -187,6 +191,7 @@ void realPair(const std::string& model, const std::string& polycube, bool requir
             << " skin + " << interface << " interface triangles; " << r.pieces.exact.cutTriangles
             << " cut\n";
   expectExact(r, requireBalls);
+  if (stats) *stats = r.pieces.exact;
 }
 
 TEST(ExactReal, CherchiBunny) {
@@ -195,11 +200,19 @@ TEST(ExactReal, CherchiBunny) {
 TEST(ExactReal, CherchiHand) {
   realPair("cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh", true);
 }
-TEST(ExactReal, KittyTetReportsInvertedTets) {
-  realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", false);
+// 26 polycube tets snapping turned over; untangled, every piece closes.
+TEST(ExactReal, KittyTetClosesOnceUntangled) {
+  realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", true);
 }
+// Its cut curve crossed itself on z = 32 while turned-over triangles were classified by their
+// snapped normals; faced their charts' way, every plane triangulates.
 TEST(ExactReal, KittySurface) {
-  realPair("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj", false);
+  mapping::ExactStats stats;
+  stats.failedPlanes = 1;
+  realPair("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj", false, &stats);
+  if (!IsSkipped()) {
+    EXPECT_EQ(stats.failedPlanes, 0u);
+  }
 }
 
 }  // namespace
@@ -208,6 +221,19 @@ namespace {
 
 TEST(ExactReal, CherchiAsmOut) {
   realPair("cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh", true);
+}
+// At a resolution that is not a whole scale of the integer polycube, cut planes pass within
+// rounding of the hex faces and of the edges to the hex centres (R = 1024: 512/13 lattice units
+// per cell): the planes' order along an edge, vertices near a plane and the slab of a sliver
+// are then decided exactly (bunny: 14 pieces did not close). asm_out at R = 256: snapping turns
+// tets over, which untangling turns back (16 of 32 did not close).
+TEST(ExactReal, CherchiBunnyAtANonIntegerScale) {
+  realPair("cherchi2016/bunny/model_out.mesh", "cherchi2016/bunny/polycube_out.mesh", true, nullptr,
+           1024);
+}
+TEST(ExactReal, CherchiAsmOutAtANonIntegerScale) {
+  realPair("cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh", true, nullptr,
+           256);
 }
 TEST(ExactReal, CherchiAsmIn) {
   realPair("cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh", true);
@@ -252,9 +278,23 @@ namespace {
 // saying why, where they do not (huang2014 kitty: the cut curve crosses itself on two planes).
 TEST(ExactAuto, KeepsExactPiecesThatClose) {
   const ExactRun r = run(perturbedExample("l", true, 1), sweep::CutMode::Paper, 1);
-  const Pieces p = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {});
+  std::vector<mapping::PieceCheck> checks{mapping::PieceCheck()};
+  const Pieces p =
+      mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {}, &checks);
   EXPECT_EQ(p.skin, mapping::SkinMode::Exact);
   EXPECT_TRUE(p.skinFallback.empty()) << p.skinFallback;
+  // The checks auto made are handed back (the facade does not check again), and are the checks.
+  const auto again = mapping::checkPieces(p);
+  ASSERT_EQ(checks.size(), again.size());
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    EXPECT_TRUE(checks[i].isBall());
+    EXPECT_EQ(checks[i].describe(), again[i].describe());
+    EXPECT_EQ(checks[i].faces, again[i].faces);
+  }
+  mapping::MappingOptions lattice;
+  lattice.skin = mapping::SkinMode::Lattice;
+  mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, lattice, &checks);
+  EXPECT_TRUE(checks.empty());
 }
 
 TEST(ExactAuto, FallsBackToTheLatticeWhenExactPiecesDoNotClose) {
@@ -280,6 +320,66 @@ TEST(ExactAuto, FallsBackToTheLatticeWhenExactPiecesDoNotClose) {
   EXPECT_EQ(chosen.skin, mapping::SkinMode::Lattice);
   EXPECT_NE(chosen.skinFallback.find("not closed balls"), std::string::npos) << chosen.skinFallback;
   for (const auto& check : mapping::checkPieces(chosen)) EXPECT_TRUE(check.isBall());
+}
+
+}  // namespace
+
+namespace {
+
+// Snapping turns polycube elements over (tests/data/repair: a folded and an inverted tet
+// pair); the exact mapping moves the vertices back within their planes and every piece closes.
+TEST(ExactUntangle, RepairPairsClose) {
+  for (const std::string name : {"folded", "inverted"}) {
+    SCOPED_TRACE(name);
+    vdb::MeshPair pair = vdb::loadPair(polyfab::test::testData("repair/" + name + "_model.vtk"),
+                                       polyfab::test::testData("repair/" + name + "_polycube.vtk"));
+    const ExactRun r = run(std::move(pair), sweep::CutMode::Paper, 0);
+    EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+    EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+    EXPECT_GT(r.pieces.exact.untangledVertices, 0u);
+    EXPECT_EQ(r.pieces.exact.invertedTets, 0u);
+    expectExact(r);
+  }
+}
+
+// A surface pair whose snapped polycube has a face vertex pushed across its neighbours within
+// its plane, as snapping does near polycube edges of real data (the pair's own polycube, and so
+// its charts, stay clean). Untangled, the pieces close and the skin is still exactly the model.
+TEST(ExactUntangle, FoldedSurfaceTriangleIsTurnedBack) {
+  ExactRun r;
+  r.pair = perturbedExample("l", false, 5);
+  r.polycube = vdb::snapPolycube(r.pair, [] {
+    vdb::SnapOptions so;
+    so.scale = 1;
+    return so;
+  }());
+  auto& P = r.polycube.points;
+  std::vector<std::set<int>> planes(P.size()), ring(P.size());
+  for (std::size_t t = 0; t < r.polycube.triangles.size(); ++t) {
+    const auto& f = r.polycube.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      planes[f[k]].insert(r.polycube.trianglePlane[t]);
+      ring[f[k]].insert(f[(k + 1) % 3]);
+    }
+  }
+  // The first vertex inside a face, moved in its plane past its farthest neighbour.
+  int moved = -1;
+  for (std::size_t v = 0; v < P.size() && moved < 0; ++v)
+    if (planes[v].size() == 1 && ring[v].size() >= 4) moved = int(v);
+  ASSERT_GE(moved, 0);
+  const int axis = vdb::facePlaneAxis(*planes[moved].begin());
+  int far = *ring[moved].begin();
+  for (int u : ring[moved])
+    if ((P[u] - P[moved]).norm() > (P[far] - P[moved]).norm()) far = u;
+  Vector3d target = P[moved] + 1.5 * (P[far] - P[moved]);
+  target[axis] = P[moved][axis];
+  P[moved] = target;
+  r.lattice = vdb::rasterize(r.polycube);
+  r.decomposition = sweep::decompose(r.lattice, {});
+  r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
+  EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+  EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+  expectExact(r);
 }
 
 }  // namespace
