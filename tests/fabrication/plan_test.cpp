@@ -1,6 +1,7 @@
 // The print plan end to end: examples and the shared pairs, scaled to 300 mm, on a 180 mm cube
 // printer; its 3MF read back with lib3mf and, when installed, listed by PrusaSlicer.
 #include <polyfab/examples/examples.h>
+#include <polyfab/fabrication/interlock.h>
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/fabrication/threemf.h>
 #include <polyfab/io/error.h>
@@ -91,6 +92,13 @@ void expectSound(const fab::Plan& plan, const Mapped& m, const std::string& labe
     }
   }
   for (int u : used) EXPECT_EQ(u, 1) << label;
+  // Free merges are never interlocked: each merged piece comes out of the rest along some axis.
+  const fab::Removability removability(m.decomposition);
+  for (const auto& p : plan.pieces)
+    if (plan.merge == fab::MergeMode::Free && p.sources.size() > 1) {
+      EXPECT_NE(p.freeDirections, 0) << label << " piece " << p.id;
+      EXPECT_EQ(p.freeDirections, removability.freeDirections(p.cuboids)) << label;
+    }
   // No piece is thinner than the minimum thickness unless the plan reports it.
   for (const auto& p : plan.pieces) {
     if (!std::count(plan.slivers.begin(), plan.slivers.end(), p.id)) {
