@@ -118,7 +118,7 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
                               const std::vector<Eigen::Vector3d>* hullIn) {
   std::vector<Orientation> all;
   // Poses need only the hull's vertices (same boxes, same footprints).
-  const std::vector<Eigen::Vector3d> hull = hullIn ? *hullIn : detail::hullPoints(soup.points);
+  const std::vector<Eigen::Vector3d> hull = hullIn ? *hullIn : detail::hullCandidates(soup.points);
   // Interfaces: the area-weighted mean outward normal of the faces shared with each neighbour.
   std::map<int, Eigen::Vector3d> normals;
   for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
@@ -140,6 +140,9 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
     all.push_back(poseFor(hull, d, usable, options));  // "-z": the frame's -z side down
     all.back().base = axisNames[k];
   }
+  // As modelled (the assembled z up), turned about z only: what a user would print by default.
+  all.push_back(poseFor(hull, -Eigen::Vector3d::UnitZ(), usable, options));
+  all.back().base = "assembled";
   if (box && box->fits)
     for (bool flip : {false, true}) all.push_back(boxPose(hull, *box, flip, usable, options));
   const SupportScene scene(estimator, soup.points, soup.triangles);

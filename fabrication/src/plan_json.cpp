@@ -1,6 +1,7 @@
 // The plan's report section and its 3MF.
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/fabrication/threemf.h>
+#include <polyfab/io/error.h>
 
 #include <cmath>
 #include <cstdio>
@@ -36,6 +37,13 @@ nlohmann::ordered_json pieceJson(const PlannedPiece& p) {
   j["volume_mm3"] = round6(p.volume);
   j["thickness_mm"] = round6(p.thickness);
   j["sliver"] = p.sliver;
+  if (p.freeDirections != 0x3f) {  // checked: a free merge of several pieces
+    static const char* names[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    nlohmann::ordered_json along = nlohmann::ordered_json::array();
+    for (int d = 0; d < 6; ++d)
+      if (p.freeDirections >> d & 1) along.push_back(names[d]);
+    j["removable_along"] = along;  // lattice directions it comes out of the rest along
+  }
   j["fits"] = p.fits;
   j["obb"] = {{"axes", matrix(p.box.axes)},
               {"min", vec(p.box.lo)},
@@ -64,6 +72,9 @@ nlohmann::ordered_json planJson(const Plan& plan, bool timings) {
   j["usable_mm"] = vec(plan.usable);
   j["mm_per_unit"] = plan.millimetresPerUnit;
   j["merge"] = toString(plan.merge);
+  if (plan.merge == MergeMode::Free)
+    j["free_merge_rule"] =
+        "a merged piece must translate out of the rest along a lattice axis (removable_along)";
   j["pieces_before"] = plan.piecesBefore;
   j["pieces_after"] = plan.pieces.size();
   j["lower_bound"] = plan.lowerBound;
@@ -98,14 +109,20 @@ Eigen::Vector3d plateOffset(const Plan& plan, int plate) {
 
 void writePlan3mf(const Plan& plan, const std::string& path) {
   std::vector<ThreeMfObject> objects;
-  for (const auto& p : plan.pieces) {
-    ThreeMfObject o;
-    o.name = pieceName(p.id);
-    o.points = plan.posedPoints(p.id);
-    o.triangles = p.mesh.triangles;
-    o.translation = plateOffset(plan, p.plate);
-    objects.push_back(std::move(o));
-  }
+  for (const auto& p : plan.pieces)
+    objects.push_back(ThreeMfObject(pieceName(p.id), plan.posedPoints(p.id), p.mesh.triangles)
+                          .at(plateOffset(plan, p.plate)));
+  write3mf(path, objects);
+}
+
+void writePlate3mf(const Plan& plan, int plate, const std::string& path) {
+  if (plate < 0 || plate >= plan.plates)
+    throw InputError("", 0, "plate " + std::to_string(plate) + " is not a plate of the plan",
+                     "give a plate from 0 to " + std::to_string(plan.plates - 1));
+  std::vector<ThreeMfObject> objects;
+  for (const auto& p : plan.pieces)
+    if (p.plate == plate)
+      objects.emplace_back(pieceName(p.id), plan.posedPoints(p.id), p.mesh.triangles);
   write3mf(path, objects);
 }
 

@@ -150,3 +150,25 @@ def test_bare_mesh_errors_are_polyfab_exceptions(torus):
         polyfab.decompose_mesh_arrays(v, t + len(v))
     with pytest.raises(polyfab.InputError, match="cell_size"):
         polyfab.decompose_mesh(torus, cell_sizes=2.0)
+
+
+def test_print_plan_keywords(good_u, tmp_path):
+    m, p = good_u
+    r = polyfab.decompose(m, p, printer="180x180x180", model_size=300, merge="free")
+    plan = r.plan
+    assert plan is not None
+    assert plan["pieces_before"] == r.counts["pieces"]
+    assert plan["lower_bound"] <= plan["pieces_after"] <= plan["pieces_before"]
+    assert plan["unfitting"] == []
+    report = json.loads(r.report(timings=False))
+    assert report["print"]["pieces_after"] == plan["pieces_after"]
+    r.write(str(tmp_path / "out"), format="3mf", orient=True)
+    files = os.listdir(tmp_path / "out" / "print")
+    assert "plate_01.3mf" in files and "piece_000.3mf" in files
+    assert polyfab.decompose(m, p).plan is None  # no printer, no plan
+    with pytest.raises(polyfab.InputError, match="printer"):
+        polyfab.decompose(m, p, printer="prusa")
+    with pytest.raises(polyfab.InputError, match="merge"):
+        polyfab.decompose(m, p, printer="prusa-mk4", merge="glue")
+    with pytest.raises(polyfab.InputError, match="until"):
+        polyfab.decompose(m, p, printer="prusa-mk4", until="cuboids")

@@ -11,6 +11,7 @@
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/sweep/decomposition.h>
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -22,7 +23,7 @@ namespace polyfab::fabrication {
 enum class MergeMode {
   None,  ///< keep the pieces (slivers are still merged)
   Box,   ///< every merged piece is a box on the lattice
-  Free   ///< any connected set of pieces that fits
+  Free   ///< any connected set of pieces that fits and is not interlocked (interlock.h)
 };
 const char* toString(MergeMode mode);
 /// @throw InputError for anything but "none", "box", "free".
@@ -50,7 +51,10 @@ struct PlannedPiece {
   bool fits = false;         ///< some orientation fits the usable volume
   double thickness = 0;      ///< mm: least extent along the cluster's lattice frame
   bool sliver = false;       ///< thinner than PlanOptions::minThickness (could not be merged)
-  Orientation orientation;   ///< chosen print orientation; pose includes the plate position
+  /// Free merges of several pieces: the lattice directions it can be taken out of the rest
+  /// along (Removability::freeDirections() bits); 0x3f (not checked) otherwise.
+  std::uint8_t freeDirections = 0x3f;
+  Orientation orientation;  ///< chosen print orientation; pose includes the plate position
   int plate = 0;
   PieceSoup mesh;  ///< assembled position, mm; neighbours are plan piece ids
 };
@@ -100,5 +104,11 @@ void writePlan3mf(const Plan& plan, const std::string& path);
 
 /// @brief The plate offset writePlan3mf() uses.
 Eigen::Vector3d plateOffset(const Plan& plan, int plate);
+
+/// @brief Write one plate's 3MF: object piece_NNN per plan piece on @a plate, in its print pose
+///        at its place on the bed (build items untranslated), so that a slicer takes the file as
+///        one job on a bed of the printer's size.
+/// @throw InputError when @a plate is not a plate of the plan; IoError when writing fails.
+void writePlate3mf(const Plan& plan, int plate, const std::string& path);
 
 }  // namespace polyfab::fabrication
