@@ -34,6 +34,24 @@ MergeMode mergeModeFromString(const std::string& name) {
   throw InputError("", 0, "unknown merge mode '" + name + "'", "use one of none, box, free");
 }
 
+std::optional<PlanOptions> planOptions(const PrintRequest& r) {
+  if (r.printer.empty()) return std::nullopt;
+  PlanOptions p;
+  p.printer = parsePrinter(r.printer);
+  unitScale(r.units);  // reject unknown units even with a model size
+  p.scale.units = r.units;
+  if (r.modelSize < 0 || !std::isfinite(r.modelSize))
+    throw InputError("", 0, "the model size must be a positive length in mm",
+                     "give the model's longest side, e.g. 300");
+  p.scale.modelSize = r.modelSize;
+  p.clearance = r.clearance;
+  p.merge = mergeModeFromString(r.merge);
+  p.minThickness = r.minThickness;
+  p.support.overhangDegrees = r.overhang;
+  usableVolume(p.printer, p.clearance);  // a clearance that leaves room
+  return p;
+}
+
 std::vector<std::vector<int>> Plan::pieceCuboids() const {
   std::vector<std::vector<int>> out;
   for (const auto& p : pieces) out.push_back(p.cuboids);

@@ -40,31 +40,7 @@ struct Keywords {
   std::string align = "auto";
   bool repair = false;
   // The print plan (as the CLI's --printer ...): runs when printer is given.
-  std::string printer;
-  std::string units = "mm";
-  double modelSize = 0;
-  double clearance = 1;
-  std::string merge = "free";
-  double minThickness = 3;
-  double overhang = 45;
-
-  std::optional<fabrication::PlanOptions> plan() const {
-    if (printer.empty()) return std::nullopt;
-    fabrication::PlanOptions p;
-    p.printer = fabrication::parsePrinter(printer);
-    fabrication::unitScale(units);  // reject unknown units even with a model size
-    p.scale.units = units;
-    if (modelSize < 0 || !std::isfinite(modelSize))
-      throw InputError("", 0, "model_size must be a positive length in mm",
-                       "give e.g. model_size=300");
-    p.scale.modelSize = modelSize;
-    p.clearance = clearance;
-    p.merge = fabrication::mergeModeFromString(merge);
-    p.minThickness = minThickness;
-    p.support.overhangDegrees = overhang;
-    fabrication::usableVolume(p.printer, p.clearance);  // a clearance that leaves room
-    return p;
-  }
+  fabrication::PrintRequest print;
 
   Options options() const {
     Options o;
@@ -87,7 +63,7 @@ struct Keywords {
     o.voxel.cellSize = cellSize;
     o.voxel.align = vdbcore::alignFromString(align);
     o.repair = repair;
-    o.print = plan();
+    o.print = fabrication::planOptions(print);
     if (o.print && o.until != Stage::Pieces)
       throw InputError("", 0, "printer plans the pieces, so it needs until='pieces'",
                        "leave until out or give until='pieces'");
@@ -100,27 +76,48 @@ Keywords keywords(const py::kwargs& kwargs) {
   Keywords k;
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::cast<std::string>(key);
-    if (name == "cuts") k.cuts = py::cast<std::string>(value);
-    else if (name == "resolution") k.resolution = py::cast<int>(value);
-    else if (name == "scale") k.scale = py::cast<double>(value);
-    else if (name == "snap_tolerance") k.snapTolerance = py::cast<double>(value);
-    else if (name == "align_tolerance") k.alignTolerance = py::cast<double>(value);
-    else if (name == "until") k.until = py::cast<std::string>(value);
-    else if (name == "quad_size") k.quadSize = py::cast<int>(value);
-    else if (name == "interfaces") k.interfaces = py::cast<std::string>(value);
-    else if (name == "threads") k.threads = py::cast<int>(value);
-    else if (name == "skin") k.skin = py::cast<std::string>(value);
-    else if (name == "cells") k.cells = py::cast<int>(value);
-    else if (name == "cell_size") k.cellSize = py::cast<double>(value);
-    else if (name == "align") k.align = py::cast<std::string>(value);
-    else if (name == "repair") k.repair = py::cast<bool>(value);
-    else if (name == "printer") k.printer = py::cast<std::string>(value);
-    else if (name == "units") k.units = py::cast<std::string>(value);
-    else if (name == "model_size") k.modelSize = py::cast<double>(value);
-    else if (name == "clearance") k.clearance = py::cast<double>(value);
-    else if (name == "merge") k.merge = py::cast<std::string>(value);
-    else if (name == "min_thickness") k.minThickness = py::cast<double>(value);
-    else if (name == "overhang") k.overhang = py::cast<double>(value);
+    if (name == "cuts")
+      k.cuts = py::cast<std::string>(value);
+    else if (name == "resolution")
+      k.resolution = py::cast<int>(value);
+    else if (name == "scale")
+      k.scale = py::cast<double>(value);
+    else if (name == "snap_tolerance")
+      k.snapTolerance = py::cast<double>(value);
+    else if (name == "align_tolerance")
+      k.alignTolerance = py::cast<double>(value);
+    else if (name == "until")
+      k.until = py::cast<std::string>(value);
+    else if (name == "quad_size")
+      k.quadSize = py::cast<int>(value);
+    else if (name == "interfaces")
+      k.interfaces = py::cast<std::string>(value);
+    else if (name == "threads")
+      k.threads = py::cast<int>(value);
+    else if (name == "skin")
+      k.skin = py::cast<std::string>(value);
+    else if (name == "cells")
+      k.cells = py::cast<int>(value);
+    else if (name == "cell_size")
+      k.cellSize = py::cast<double>(value);
+    else if (name == "align")
+      k.align = py::cast<std::string>(value);
+    else if (name == "repair")
+      k.repair = py::cast<bool>(value);
+    else if (name == "printer")
+      k.print.printer = py::cast<std::string>(value);
+    else if (name == "units")
+      k.print.units = py::cast<std::string>(value);
+    else if (name == "model_size")
+      k.print.modelSize = py::cast<double>(value);
+    else if (name == "clearance")
+      k.print.clearance = py::cast<double>(value);
+    else if (name == "merge")
+      k.print.merge = py::cast<std::string>(value);
+    else if (name == "min_thickness")
+      k.print.minThickness = py::cast<double>(value);
+    else if (name == "overhang")
+      k.print.overhang = py::cast<double>(value);
     else
       throw InputError("", 0, "unknown keyword '" + name + "'",
                        "use cuts, resolution, scale, snap_tolerance, align_tolerance, until, "
@@ -403,8 +400,7 @@ void bind(py::module_& m) {
   m.def(
       "decompose_mesh_arrays",
       [](const py::array_t<double, py::array::forcecast>& vertices,
-         const py::array_t<long long, py::array::forcecast>& triangles,
-         const py::kwargs& kwargs) {
+         const py::array_t<long long, py::array::forcecast>& triangles, const py::kwargs& kwargs) {
         const Options o = keywords(kwargs).options();
         io::TriMesh mesh;
         mesh.points = points(vertices, "vertices");

@@ -43,34 +43,9 @@ struct DecomposeArgs {
   double explode = 0.3;
   bool preview = false;
   // The print plan (issue 10): runs when --printer is given.
-  std::string printer;
-  std::string units = "mm";
-  double modelSize = 0;
-  double clearance = 1;
-  std::string merge = "free";
-  double minThickness = 3;
-  double overhang = 45;
+  fabrication::PrintRequest print;
   bool orient = false;
 };
-
-// The plan's options from the flags (validated by makePlan() and the parsers: one-line errors).
-std::optional<fabrication::PlanOptions> planOptions(const DecomposeArgs& args) {
-  if (args.printer.empty()) return std::nullopt;
-  fabrication::PlanOptions p;
-  p.printer = fabrication::parsePrinter(args.printer);
-  fabrication::unitScale(args.units);  // reject unknown units even with --model-size
-  p.scale.units = args.units;
-  p.scale.modelSize = args.modelSize;
-  if (args.modelSize < 0 || !std::isfinite(args.modelSize))
-    throw InputError("", 0, "--model-size must be a positive length in mm",
-                     "give e.g. --model-size 300");
-  p.clearance = args.clearance;
-  p.merge = fabrication::mergeModeFromString(args.merge);
-  p.minThickness = args.minThickness;
-  p.support.overhangDegrees = args.overhang;
-  fabrication::usableVolume(p.printer, p.clearance);  // a clearance that leaves room
-  return p;
-}
 
 Options facadeOptions(const DecomposeArgs& args, const Progress& progress) {
   Options o;
@@ -86,7 +61,7 @@ Options facadeOptions(const DecomposeArgs& args, const Progress& progress) {
   o.mapping.skin = mapping::skinModeFromString(args.skin);
   o.threads = args.threads;
   o.progress = progress;
-  o.print = planOptions(args);
+  o.print = fabrication::planOptions(args.print);
   if (o.print && o.until != Stage::Pieces)
     throw InputError("", 0, "--printer plans the pieces, so it needs --until pieces",
                      "drop --until or give --until pieces");
@@ -119,9 +94,8 @@ void printStats(const Result& r, const std::string& reportText) {
   else
     std::cout << " | planes x " << s.planes[0].size() << " y " << s.planes[1].size() << " z "
               << s.planes[2].size();
-  std::cout << " | cut planes x "
-            << d.cutPlanes[0].size() << " y " << d.cutPlanes[1].size() << " z "
-            << d.cutPlanes[2].size() << " | resolution " << s.resolution << " |";
+  std::cout << " | cut planes x " << d.cutPlanes[0].size() << " y " << d.cutPlanes[1].size()
+            << " z " << d.cutPlanes[2].size() << " | resolution " << s.resolution << " |";
   const auto report = nlohmann::ordered_json::parse(reportText);
   if (report.contains("print")) {
     const auto& p = report["print"];
@@ -205,22 +179,23 @@ Runner addDecomposeCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_flag("--preview", args->preview,
                "Also render OUTDIR/preview.png (exploded pieces, or the cut polycube)");
-  app.add_option("--printer", args->printer,
+  app.add_option("--printer", args->print.printer,
                  "Plan the print: WxDxH in mm or prusa-mk4, prusa-mini, bambu-x1, ender3, "
                  "voron-350 (merged pieces that fit, poses, supports, plates, pieces.3mf)");
-  app.add_option("--units", args->units, "Model units with --printer: mm, cm, m or in")
+  app.add_option("--units", args->print.units, "Model units with --printer: mm, cm, m or in")
       ->capture_default_str();
-  app.add_option("--model-size", args->modelSize,
+  app.add_option("--model-size", args->print.modelSize,
                  "With --printer: scale the model so its longest side is this many mm");
-  app.add_option("--clearance", args->clearance, "With --printer: mm kept free around every piece")
+  app.add_option("--clearance", args->print.clearance,
+                 "With --printer: mm kept free around every piece")
       ->capture_default_str();
-  app.add_option("--merge", args->merge,
+  app.add_option("--merge", args->print.merge,
                  "With --printer: free (connected clusters), box (lattice boxes) or none")
       ->capture_default_str();
-  app.add_option("--min-thickness", args->minThickness,
+  app.add_option("--min-thickness", args->print.minThickness,
                  "With --printer: thinner pieces (mm) are merged into a neighbour")
       ->capture_default_str();
-  app.add_option("--overhang", args->overhang,
+  app.add_option("--overhang", args->print.overhang,
                  "With --printer: faces overhanging more than this (degrees from vertical) need "
                  "support")
       ->capture_default_str();

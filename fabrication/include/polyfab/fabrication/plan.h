@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +41,23 @@ struct PlanOptions {
   MergeOptions search;      ///< exact-search limits (capacity is set from the printer)
   BoxSearchOptions boxes;   ///< rotations tried by the fit test
 };
+
+/// @brief The print plan as a user asks for it: the text and numbers the CLI's flags and the
+///        Python keywords give (their defaults are these).
+struct PrintRequest {
+  std::string printer;  ///< "WxDxH" in mm or a preset name; empty: no plan
+  std::string units = "mm";
+  double modelSize = 0;  ///< mm, the model's longest side; 0: use units
+  double clearance = 1;
+  std::string merge = "free";
+  double minThickness = 3;
+  double overhang = 45;
+};
+
+/// @brief The plan's options for a request (nullopt without a printer), validated: an unknown
+///        printer, unit or merge mode, a negative model size or a clearance that leaves no room
+///        is an InputError naming it.
+std::optional<PlanOptions> planOptions(const PrintRequest& request);
 
 /// @brief One piece of the plan (a cluster of the input pieces).
 struct PlannedPiece {
