@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <type_traits>
 
 namespace polyfab::mapping::detail {
 
@@ -21,8 +22,10 @@ std::vector<int> surfaceParts(const PlanarPiece& piece, std::vector<int>& owner,
   polyfab::detail::UnionFind parts(n);
   for (std::size_t t = 0; t < n; ++t)
     for (int v : piece.triangles[t]) {
-      if (owner[v] < 0) owner[v] = int(t);
-      else parts.unite(int(t), owner[v]);
+      if (owner[v] < 0)
+        owner[v] = int(t);
+      else
+        parts.unite(int(t), owner[v]);
     }
   for (const auto& t : piece.triangles)
     for (int v : t) owner[v] = -1;
@@ -45,37 +48,33 @@ double triangleArea(const std::vector<Eigen::Vector3d>& x, const std::array<int,
   return 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
 }
 
-// Keep the triangles of @a piece for which @a keep holds, in order.
+// Keep the triangles of @a piece listed in @a order, in that order (with their tags).
+void keepTriangles(PlanarPiece& piece, const std::vector<std::size_t>& order) {
+  auto pick = [&](auto& values) {
+    std::remove_reference_t<decltype(values)> kept;
+    kept.reserve(order.size());
+    for (std::size_t t : order) kept.push_back(values[t]);
+    values = std::move(kept);
+  };
+  pick(piece.triangles), pick(piece.source), pick(piece.neighbour), pick(piece.region);
+}
+
+// The triangles of @a piece for which @a keep holds, in their order.
 template <class Keep>
-void filterTriangles(PlanarPiece& piece, Keep keep) {
-  std::size_t w = 0;
-  for (std::size_t t = 0; t < piece.triangles.size(); ++t) {
-    if (!keep(t)) continue;
-    piece.triangles[w] = piece.triangles[t];
-    piece.source[w] = piece.source[t];
-    piece.neighbour[w] = piece.neighbour[t];
-    piece.region[w] = piece.region[t];
-    ++w;
-  }
-  piece.triangles.resize(w);
-  piece.source.resize(w);
-  piece.neighbour.resize(w);
-  piece.region.resize(w);
+std::vector<std::size_t> trianglesWhere(const PlanarPiece& piece, Keep keep) {
+  std::vector<std::size_t> order;
+  for (std::size_t t = 0; t < piece.triangles.size(); ++t)
+    if (keep(t)) order.push_back(t);
+  return order;
 }
 
 // Skin triangles first, each group in its order.
 void skinFirst(PlanarPiece& piece) {
-  PlanarPiece sorted = piece;
-  sorted.triangles.clear(), sorted.source.clear(), sorted.neighbour.clear(), sorted.region.clear();
-  for (bool skin : {true, false})
-    for (std::size_t t = 0; t < piece.triangles.size(); ++t)
-      if ((piece.source[t] >= 0) == skin) {
-        sorted.triangles.push_back(piece.triangles[t]);
-        sorted.source.push_back(piece.source[t]);
-        sorted.neighbour.push_back(piece.neighbour[t]);
-        sorted.region.push_back(piece.region[t]);
-      }
-  piece = std::move(sorted);
+  std::vector<std::size_t> order =
+      trianglesWhere(piece, [&](std::size_t t) { return piece.source[t] >= 0; });
+  for (std::size_t t : trianglesWhere(piece, [&](std::size_t t) { return piece.source[t] < 0; }))
+    order.push_back(t);
+  keepTriangles(piece, order);
 }
 
 class StrayJoiner {
@@ -83,9 +82,8 @@ class StrayJoiner {
   explicit StrayJoiner(PlanarPieces& pieces) : mP(pieces), mParts(pieces.pieces.size()) {}
 
   StrayReport run() {
-    tbb::parallel_for(std::size_t(0), mP.pieces.size(), [&](std::size_t p) {
-      refresh(int(p), mOwners.local());
-    });
+    tbb::parallel_for(std::size_t(0), mP.pieces.size(),
+                      [&](std::size_t p) { refresh(int(p), mOwners.local()); });
     std::set<int> pending;
     for (std::size_t p = 0; p < mP.pieces.size(); ++p)
       if (mParts[p].second > 1) pending.insert(int(p));
@@ -100,7 +98,8 @@ class StrayJoiner {
     }
     // Every part still apart from its piece's largest is isolated (it would have moved).
     for (const auto& parts : mParts) mReport.isolated += std::size_t(std::max(parts.second - 1, 0));
-    for (auto& piece : mP.pieces) skinFirst(piece);
+    // Filtering keeps the order, so only the pieces that received triangles need sorting.
+    for (int q : mReceivers) skinFirst(mP.pieces[q]);
     return mReport;
   }
 
@@ -145,7 +144,8 @@ class StrayJoiner {
   void movePart(int p, int c, int q) {
     PlanarPiece& from = mP.pieces[p];
     PlanarPiece& to = mP.pieces[q];
-    const auto part = mParts[p].first;
+    const std::vector<int>& part = mParts[p].first;  // refreshed only after the move
+    mReceivers.insert(q);
     std::set<std::array<int, 3>> glued;
     std::map<int, std::set<std::array<int, 3>>> retarget;
     for (std::size_t t = 0; t < from.triangles.size(); ++t) {
@@ -161,10 +161,10 @@ class StrayJoiner {
       to.neighbour.push_back(n);
       to.region.push_back(from.region[t]);
     }
-    filterTriangles(to, [&](std::size_t t) {
-      return !(to.neighbour[t] == p && glued.count(sortedTriple(to.triangles[t])));
-    });
-    filterTriangles(from, [&](std::size_t t) { return part[t] != c; });
+    keepTriangles(to, trianglesWhere(to, [&](std::size_t t) {
+                    return !(to.neighbour[t] == p && glued.count(sortedTriple(to.triangles[t])));
+                  }));
+    keepTriangles(from, trianglesWhere(from, [&](std::size_t t) { return part[t] != c; }));
     for (const auto& [n, faces] : retarget) {
       PlanarPiece& other = mP.pieces[n];
       for (std::size_t t = 0; t < other.triangles.size(); ++t)
@@ -177,6 +177,7 @@ class StrayJoiner {
   std::vector<std::pair<std::vector<int>, int>> mParts;  // part per triangle, part count
   StrayReport mReport;
   tbb::enumerable_thread_specific<std::vector<int>> mOwners;  // surfaceParts() scratch
+  std::set<int> mReceivers;                                   // pieces a part moved into
 };
 
 }  // namespace
