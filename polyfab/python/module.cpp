@@ -404,15 +404,9 @@ void bind(py::module_& m) {
         const Options o = keywords(kwargs).options();
         io::TriMesh mesh;
         mesh.points = points(vertices, "vertices");
-        for (const auto& t : rowsOf(triangles, 3, "triangles")) {
-          for (int v : t)
-            if (std::size_t(v) >= mesh.points.size())
-              throw InputError("", 0,
-                               "triangles use vertex " + std::to_string(v) + " of " +
-                                   std::to_string(mesh.points.size()),
-                               "give 0-based indices into vertices");
+        // Indices past the vertices are refused by the facade (the surface check, the repair).
+        for (const auto& t : rowsOf(triangles, 3, "triangles"))
           mesh.triangles.push_back({t[0], t[1], t[2]});
-        }
         return runMesh(std::move(mesh), o, "arrays");
       },
       py::arg("vertices"), py::arg("triangles"),

@@ -148,6 +148,8 @@ def test_bare_mesh_errors_are_polyfab_exceptions(torus):
         polyfab.decompose_mesh_arrays(v, t[1:])  # a hole
     with pytest.raises(polyfab.InputError, match="vertex"):
         polyfab.decompose_mesh_arrays(v, t + len(v))
+    with pytest.raises(polyfab.InputError, match="uses vertex"):
+        polyfab.decompose_mesh_arrays(v, t + len(v), repair=True)
     with pytest.raises(polyfab.InputError, match="cell_size"):
         polyfab.decompose_mesh(torus, cell_sizes=2.0)
 

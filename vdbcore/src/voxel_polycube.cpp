@@ -179,10 +179,15 @@ io::TriMesh repairSurface(const io::TriMesh& mesh, const RepairOptions& options,
     points[v] = openvdb::Vec3s(float(x[0]), float(x[1]), float(x[2]));
   }
   std::vector<openvdb::Vec3I> triangles;
-  for (const auto& t : mesh.triangles)
-    if (t[0] >= 0 && t[1] >= 0 && t[2] >= 0 && std::size_t(t[0]) < points.size() &&
-        std::size_t(t[1]) < points.size() && std::size_t(t[2]) < points.size())
-      triangles.emplace_back(t[0], t[1], t[2]);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int v : tri)
+      if (v < 0 || std::size_t(v) >= points.size())
+        throw InputError("", 0,
+                         "triangle " + std::to_string(t + 1) + " uses vertex " +
+                             std::to_string(v + 1) + " of " + std::to_string(points.size()));
+    triangles.emplace_back(tri[0], tri[1], tri[2]);
+  }
   const Progress none;
   const auto grid = levelSet(points, triangles, *xform, 3.0f, none, "repair");
 
