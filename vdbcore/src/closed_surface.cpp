@@ -3,7 +3,6 @@
 #include <polyfab/io/error.h>
 #include <polyfab/vdbcore/closed_surface.h>
 #include <polyfab/vdbcore/pair.h>
-
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>

@@ -73,7 +73,8 @@ void crossings(const std::vector<Point2>& p, const std::vector<double>& z,
                    wc = double(orient(a, b, q));
       const double h = (wa * z[t[0]] + wb * z[t[1]] + wc * z[t[2]]) / double(area);
       // Seen from above, a counter-clockwise triangle faces up: the column leaves the inside.
-      out.push_back({std::uint64_t(v) * std::uint64_t(columns[0]) + std::uint64_t(u), float(h), sign > 0 ? -1 : 1});
+      out.push_back({std::uint64_t(v) * std::uint64_t(columns[0]) + std::uint64_t(u), float(h),
+                     sign > 0 ? -1 : 1});
     }
 }
 
@@ -96,8 +97,7 @@ std::vector<float> columnFractions(const std::vector<Eigen::Vector3d>& lattice,
   std::vector<std::vector<Crossing>> found(blocks);
   tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
     const std::size_t end = std::min(triangles.size(), (b + 1) * kBlock);
-    for (std::size_t t = b * kBlock; t < end; ++t)
-      crossings(p, z, triangles[t], columns, found[b]);
+    for (std::size_t t = b * kBlock; t < end; ++t) crossings(p, z, triangles[t], columns, found[b]);
   });
   std::vector<Crossing> all;
   for (auto& list : found) all.insert(all.end(), list.begin(), list.end());
@@ -125,7 +125,8 @@ std::vector<float> columnFractions(const std::vector<Eigen::Vector3d>& lattice,
             winding += all[k].delta;
             if (before <= 0 && winding > 0) enter = all[k].z;
             if (before > 0 && winding <= 0) {
-              const double lo = std::max(enter, 0.0), hi = std::min(double(all[k].z), double(dims[2]));
+              const double lo = std::max(enter, 0.0),
+                           hi = std::min(double(all[k].z), double(dims[2]));
               for (int c = std::max(0, int(std::floor(lo))); c < dims[2] && c < hi; ++c)
                 length[c] += std::min(hi, c + 1.0) - std::max(lo, double(c));
             }
