@@ -1,6 +1,8 @@
 // CGAL's exact linear programming solver is included here only (slow headers).
 #include "untangle.h"
 
+#include "reembed.h"
+
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
@@ -102,18 +104,22 @@ class Untangler {
     }
   }
 
-  /// The linear programs, with and without a relaxation first; the variant leaving fewer
-  /// turned elements wins (the one without relaxation on a tie).
-  Untangled run() {
-    const std::vector<Vector3d> snapped = mPoints;
+  /// The folded chains and charts re-embedded (reembed.h), then the linear programs, with and
+  /// without a relaxation first; the variant leaving fewer turned elements wins (the one
+  /// without relaxation on a tie).
+  Untangled run(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
+    const std::vector<Vector3d>& snapped = polycube.points;
     remeasure();
     const std::size_t before = countTurned();
-    mPrograms = std::min<std::size_t>(kMaxPrograms, 4 * before + 64);
     if (before == 0) return result(snapped, before);
+    reembedFolds(pair, polycube, mPoints);
+    const std::vector<Vector3d> start = mPoints;
+    remeasure();
+    mPrograms = std::min<std::size_t>(kMaxPrograms, 4 * before + 64);
     sweep();
     Untangled best = result(snapped, before);
     if (best.turnedAfter == 0) return best;
-    mPoints = snapped;
+    mPoints = start;
     remeasure();
     relax();
     sweep();
@@ -331,7 +337,7 @@ bool Untangler::relocate(int v) {
 }  // namespace
 
 Untangled untangle(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
-  return Untangler(pair, polycube).run();
+  return Untangler(pair, polycube).run(pair, polycube);
 }
 
 }  // namespace polyfab::mapping::detail

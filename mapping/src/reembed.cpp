@@ -1,0 +1,298 @@
+#include "reembed.h"
+
+#include <polyfab/detail/union_find.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+namespace polyfab::mapping::detail {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// The snapped surface's connectivity: triangles per vertex, the (at most two) triangles of each
+// edge, which coordinates of each vertex its planes fix, and which way each charted triangle
+// must face.
+class Surface {
+ public:
+  Surface(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
+      : mPolycube(polycube),
+        mAxis(polycube.triangles.size(), -1),
+        mWant(polycube.triangles.size(), 0),
+        mFixed(polycube.points.size(), {{false, false, false}}) {
+    const auto& O = pair.polycubePoints;
+    for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
+      if (polycube.trianglePlane[t] < 0) continue;
+      const auto& tri = polycube.triangles[t];
+      const int a = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
+      mAxis[t] = a;
+      mWant[t] = (O[tri[1]] - O[tri[0]]).cross(O[tri[2]] - O[tri[0]])[a] < 0 ? -1 : 1;
+      for (int v : tri) mFixed[v][a] = true;
+    }
+  }
+
+  /// Charted and not facing its chart's way at @a P (flat counts as turned).
+  bool turned(int t, const std::vector<Vector3d>& P) const {
+    if (mAxis[t] < 0) return false;
+    const auto& tri = mPolycube.triangles[t];
+    const double n = (P[tri[1]] - P[tri[0]]).cross(P[tri[2]] - P[tri[0]])[mAxis[t]];
+    return !(mWant[t] * n > 0);
+  }
+
+  /// The incidence tables (built only once some triangle is turned).
+  void connect() {
+    const auto& T = mPolycube.triangles;
+    mFirst.assign(mPolycube.points.size() + 1, 0);
+    for (const auto& tri : T)
+      for (int v : tri) ++mFirst[v + 1];
+    for (std::size_t v = 0; v < mPolycube.points.size(); ++v) mFirst[v + 1] += mFirst[v];
+    mIncident.resize(3 * T.size());
+    std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
+    for (std::size_t t = 0; t < T.size(); ++t)
+      for (int v : T[t]) mIncident[fill[v]++] = int(t);
+    std::vector<std::pair<std::uint64_t, int>> keyed;
+    keyed.reserve(3 * T.size());
+    for (std::size_t t = 0; t < T.size(); ++t)
+      for (int k = 0; k < 3; ++k) keyed.push_back({key(T[t][k], T[t][(k + 1) % 3]), int(t)});
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t i = 0; i < keyed.size();) {
+      std::size_t j = i;
+      while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+      if (j - i == 2) mEdges.push_back({keyed[i].first, keyed[i].second, keyed[i + 1].second});
+      i = j;
+    }
+  }
+
+  struct Edge {
+    std::uint64_t key;
+    int t0, t1;
+    int u() const { return int(key >> 32); }
+    int v() const { return int(key & 0xffffffffu); }
+  };
+
+  static std::uint64_t key(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+  }
+
+  const vdbcore::SnappedPolycube& mPolycube;
+  std::vector<int> mAxis;  // per triangle: its plane's axis, -1 when in no chart
+  std::vector<int> mWant;
+  std::vector<std::array<bool, 3>> mFixed;
+  std::vector<int> mFirst, mIncident;  // triangles of vertex v: mIncident[mFirst[v] .. mFirst[v+1])
+  std::vector<Edge> mEdges;            // edges of exactly two triangles
+};
+
+int freeAxes(const std::array<bool, 3>& fixed) { return !fixed[0] + !fixed[1] + !fixed[2]; }
+
+// The polycube edges: chains of crease edges (between charts of different axes) from corner to
+// corner, each re-spaced along its line where its vertices are out of order.
+std::size_t respaceChains(const Surface& s, const std::vector<Vector3d>& model,
+                          std::vector<Vector3d>& P) {
+  const std::size_t n = P.size();
+  std::vector<std::vector<int>> crease(n);
+  for (const auto& e : s.mEdges) {
+    const int a0 = s.mAxis[e.t0], a1 = s.mAxis[e.t1];
+    if (a0 < 0 || a1 < 0 || a0 == a1) continue;
+    crease[e.u()].push_back(e.v());
+    crease[e.v()].push_back(e.u());
+  }
+  auto end = [&](int v) { return crease[v].size() != 2 || freeAxes(s.mFixed[v]) != 1; };
+  std::vector<std::uint8_t> walked(n, 0);
+  std::size_t respaced = 0;
+  std::vector<int> chain;
+  for (std::size_t start = 0; start < n; ++start) {
+    if (crease[start].empty() || !end(int(start))) continue;
+    for (int next : crease[start]) {
+      if (end(next) || walked[next]) continue;
+      chain.assign({int(start), next});
+      while (!end(chain.back())) {
+        walked[chain.back()] = 1;
+        const auto& nb = crease[chain.back()];
+        chain.push_back(nb[0] == chain[chain.size() - 2] ? nb[1] : nb[0]);
+      }
+      int axis = 0;
+      while (s.mFixed[chain[1]][axis]) ++axis;
+      const double from = P[chain.front()][axis], to = P[chain.back()][axis];
+      if (from == to || chain.back() == int(start)) continue;
+      const double dir = to > from ? 1 : -1;
+      const int last = int(chain.size()) - 1;
+      bool changed = false;
+      for (int i = 0; i < last; ++i) {
+        if ((P[chain[i + 1]][axis] - P[chain[i]][axis]) * dir > 0) continue;
+        // Widen the window around the disorder until its ends are in order, then re-space its
+        // inside by the model's arc length.
+        int lo = i, hi = i + 1, grow = 1;
+        while (!((P[chain[hi]][axis] - P[chain[lo]][axis]) * dir > 0)) {
+          lo = std::max(0, lo - grow);
+          hi = std::min(last, hi + grow);
+          grow *= 2;
+        }
+        std::vector<double> arc(hi - lo + 1, 0);
+        for (int k = lo; k < hi; ++k)
+          arc[k - lo + 1] = arc[k - lo] + (model[chain[k + 1]] - model[chain[k]]).norm();
+        const double a = P[chain[lo]][axis], b = P[chain[hi]][axis];
+        for (int k = lo + 1; k < hi; ++k) {
+          const double f = arc.back() > 0 ? arc[k - lo] / arc.back() : double(k - lo) / (hi - lo);
+          P[chain[k]][axis] = a + (b - a) * f;
+        }
+        changed = true;
+        i = hi - 1;
+      }
+      respaced += changed;
+    }
+  }
+  return respaced;
+}
+
+// Tutte's barycentric map on the free vertices @a free of one chart (axis @a axis): each goes
+// to the average of its neighbours, the others held.
+void tutte(const Surface& s, int axis, const std::vector<int>& free, std::vector<int>& slot,
+           std::vector<Vector3d>& P) {
+  const auto& T = s.mPolycube.triangles;
+  for (std::size_t i = 0; i < free.size(); ++i) slot[free[i]] = int(i);
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(free.size()), 2);
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+  std::vector<int> nb;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const int v = free[i];
+    nb.clear();
+    for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k)
+      for (int u : T[s.mIncident[k]])
+        if (u != v) nb.push_back(u);
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    entries.emplace_back(int(i), int(i), double(nb.size()));
+    for (int u : nb) {
+      if (slot[u] >= 0) {
+        entries.emplace_back(int(i), slot[u], -1.0);
+      } else {
+        rhs(Eigen::Index(i), 0) += P[u][b];
+        rhs(Eigen::Index(i), 1) += P[u][c];
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> A(Eigen::Index(free.size()), Eigen::Index(free.size()));
+  A.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if (solver.info() == Eigen::Success) {
+    const Eigen::MatrixXd x = solver.solve(rhs);
+    if (solver.info() == Eigen::Success && x.allFinite())
+      for (std::size_t i = 0; i < free.size(); ++i) {
+        P[free[i]][b] = x(Eigen::Index(i), 0);
+        P[free[i]][c] = x(Eigen::Index(i), 1);
+      }
+  }
+  for (int v : free) slot[v] = -1;
+}
+
+// Charts with turned triangles, re-embedded in growing patches around them.
+std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
+  const auto& T = s.mPolycube.triangles;
+  const auto& code = s.mPolycube.trianglePlane;
+  polyfab::detail::UnionFind charts(T.size());
+  for (const auto& e : s.mEdges)
+    if (code[e.t0] >= 0 && code[e.t0] == code[e.t1]) charts.unite(e.t0, e.t1);
+  std::vector<int> roots;  // charts with turned triangles, in order of their first triangle
+  std::vector<std::vector<int>> turnedOf(T.size());
+  for (std::size_t t = 0; t < T.size(); ++t)
+    if (s.turned(int(t), P)) turnedOf[charts.find(int(t))].push_back(int(t));
+  for (std::size_t t = 0; t < T.size(); ++t)
+    if (!turnedOf[t].empty()) roots.push_back(int(t));
+  // A vertex the chart may move: on its plane only, every triangle of it in the chart.
+  auto movable = [&](int v, int root) {
+    if (freeAxes(s.mFixed[v]) != 2) return false;
+    for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k)
+      if (code[s.mIncident[k]] < 0 || charts.find(s.mIncident[k]) != root) return false;
+    return true;
+  };
+  // Turned triangles among those the free vertices touch.
+  std::vector<std::uint8_t> seen(T.size(), 0);
+  auto turnedAround = [&](const std::vector<int>& free) {
+    std::size_t count = 0;
+    std::vector<int> touched;
+    for (int v : free)
+      for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k) {
+        const int t = s.mIncident[k];
+        if (seen[t]) continue;
+        seen[t] = 1;
+        touched.push_back(t);
+        count += s.turned(t, P);
+      }
+    for (int t : touched) seen[t] = 0;
+    return count;
+  };
+  std::vector<int> slot(P.size(), -1);
+  std::vector<std::uint8_t> inPatch(P.size(), 0);
+  std::size_t patches = 0;
+  for (const int root : roots) {
+    const int axis = s.mAxis[root];
+    std::vector<int> ring;  // patch vertices, grown ring by ring
+    for (int t : turnedOf[root])
+      for (int v : T[t])
+        if (!inPatch[v]) inPatch[v] = 1, ring.push_back(v);
+    std::vector<int> free, bestFree;
+    std::vector<Vector3d> start, best;  // positions of free (then bestFree) vertices
+    std::size_t gain = 0;               // turned triangles the best patch turns back
+    for (int rings = 1;; rings *= 2) {
+      for (int r = 0; r < rings; ++r) {
+        const std::size_t size = ring.size();
+        for (std::size_t i = 0; i < size; ++i)
+          for (int k = s.mFirst[ring[i]]; k < s.mFirst[ring[i] + 1]; ++k) {
+            const int t = s.mIncident[k];
+            if (code[t] < 0 || charts.find(t) != root) continue;
+            for (int u : T[t])
+              if (!inPatch[u]) inPatch[u] = 1, ring.push_back(u);
+          }
+      }
+      const std::size_t lastFree = free.size();
+      free.clear();
+      for (int v : ring)
+        if (movable(v, root)) free.push_back(v);
+      if (free.size() == lastFree) break;  // the whole chart's free vertices are in
+      std::sort(free.begin(), free.end());
+      start.clear();
+      for (int v : free) start.push_back(P[v]);
+      const std::size_t before = turnedAround(free);
+      tutte(s, axis, free, slot, P);
+      const std::size_t after = turnedAround(free);
+      if (after < before && before - after > gain) {
+        gain = before - after;
+        bestFree = free;
+        best.clear();
+        for (int v : free) best.push_back(P[v]);
+      }
+      for (std::size_t i = 0; i < free.size(); ++i) P[free[i]] = start[i];
+      if (after == 0) break;
+    }
+    for (int v : ring) inPatch[v] = 0;
+    if (!bestFree.empty()) {
+      for (std::size_t i = 0; i < bestFree.size(); ++i) P[bestFree[i]] = best[i];
+      ++patches;
+    }
+  }
+  return patches;
+}
+
+}  // namespace
+
+ReembedStats reembedFolds(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+                          std::vector<Vector3d>& points) {
+  ReembedStats stats;
+  Surface surface(pair, polycube);
+  bool any = false;
+  for (std::size_t t = 0; t < polycube.triangles.size() && !any; ++t)
+    any = surface.turned(int(t), points);
+  if (!any) return stats;
+  surface.connect();
+  stats.chains = respaceChains(surface, pair.modelPoints, points);
+  stats.patches = reembedCharts(surface, points);
+  return stats;
+}
+
+}  // namespace polyfab::mapping::detail
