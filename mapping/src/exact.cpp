@@ -12,6 +12,7 @@
 #include "clip.h"
 #include "exact_interfaces.h"
 #include "piece_common.h"
+#include "stitch.h"
 #include "untangle.h"
 
 namespace polyfab::mapping {
@@ -129,10 +130,11 @@ int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
 
 // Pieces of fragments with no inside cell at their place (slivers, triangles snapping turned
 // over, flattened steps): the piece of a labelled fragment joined to them across edges that
-// lie on no cut plane (no interface can start there), else the first inside cell around them.
+// lie on no cut plane (no interface can start there), else the piece of the most edges around
+// them, else the first inside cell around them.
 void labelOrphans(const std::vector<ClipFragment>& frags, const std::vector<ClipVertex>& vertices,
                   const std::array<std::vector<double>, 3>& planes, const CellPieces& cells,
-                  std::vector<int>& piece, std::size_t& unlabelled) {
+                  std::vector<int>& piece, std::size_t& unlabelled, std::size_t& dropped) {
   if (std::find(piece.begin(), piece.end(), -1) == piece.end()) return;
   auto onCutPlane = [&](int u, int v) {
     for (int a = 0; a < 3; ++a) {
@@ -155,6 +157,33 @@ void labelOrphans(const std::vector<ClipFragment>& frags, const std::vector<Clip
   std::vector<int> rootPiece(frags.size(), -1);
   for (std::size_t f = 0; f < frags.size(); ++f)
     if (piece[f] >= 0 && rootPiece[sets.find(int(f))] < 0) rootPiece[sets.find(int(f))] = piece[f];
+  // A group with no labelled fragment (bounded by cut-plane edges only: a sliver snapping
+  // collapsed onto a cut line) takes the piece it shares the most edges with, in rounds.
+  std::vector<std::pair<std::pair<int, int>, int>> uses;  // (edge, fragment)
+  for (std::size_t f = 0; f < frags.size(); ++f) {
+    const auto& poly = frags[f].polygon;
+    for (std::size_t k = 0; k < poly.size(); ++k)
+      uses.push_back({std::minmax(poly[k], poly[(k + 1) % poly.size()]), int(f)});
+  }
+  std::sort(uses.begin(), uses.end());
+  for (bool progress = true; progress;) {
+    progress = false;
+    std::map<int, std::map<int, int>> votes;  // orphan root -> piece -> shared edges
+    for (std::size_t i = 0; i + 1 < uses.size(); ++i) {
+      if (uses[i].first != uses[i + 1].first) continue;
+      const int r = sets.find(uses[i].second), q = sets.find(uses[i + 1].second);
+      if (r == q || (rootPiece[r] < 0) == (rootPiece[q] < 0)) continue;
+      if (rootPiece[r] < 0) ++votes[r][rootPiece[q]];
+      else ++votes[q][rootPiece[r]];
+    }
+    for (const auto& [root, counts] : votes) {
+      int best = -1, most = 0;
+      for (const auto& [p, n] : counts)
+        if (n > most) best = p, most = n;
+      rootPiece[root] = best;
+      progress = true;
+    }
+  }
   for (std::size_t f = 0; f < frags.size(); ++f) {
     if (piece[f] >= 0) continue;
     ++unlabelled;
@@ -164,6 +193,7 @@ void labelOrphans(const std::vector<ClipFragment>& frags, const std::vector<Clip
       Eigen::Vector3i cell;
       for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
       piece[f] = cells.pieceNear(cell);
+      dropped += piece[f] < 0;
     }
   }
 }
@@ -226,7 +256,8 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   for (std::size_t f = 0; f < frags.size(); ++f)
     skinPieces[f] =
         skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
-  labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled);
+  labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled,
+               pieces.exact.dropped);
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);
   pieces.exact.cutTriangles = clipper.stats().cutElements;
@@ -286,6 +317,9 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
     };
     detail::addSurfaceInterfaces(planes, pieceAt, options, pieces);
   }
+  // Seams the planes could not see (degenerate folds of the snapped polycube), closed by
+  // shared patches.
+  pieces.exact.stitchedLoops = detail::stitchSeams(pieces);
   // Interface-only vertices (tet interiors) are not on the skin.
   std::vector<std::uint8_t> skinUse(pieces.points.size(), 0);
   for (const PieceMesh& mesh : pieces.pieces)
@@ -305,7 +339,8 @@ const io::EnumName<SkinMode> kSkinModes[] = {
     {SkinMode::Auto, "auto"}, {SkinMode::Exact, "exact"}, {SkinMode::Lattice, "lattice"}};
 
 /// Why exact pieces cannot stand (empty when they can): pieces that are not closed balls, or
-/// fragments and planes the exact mapping could not place.
+/// skin fragments the exact mapping could not give to any piece (those with no inside cell at
+/// their place that went to a neighbour's piece are fine once every piece closes).
 std::string exactDefects(const Pieces& pieces, const std::vector<PieceCheck>& checks) {
   std::size_t open = 0;
   int first = -1;
@@ -317,9 +352,9 @@ std::string exactDefects(const Pieces& pieces, const std::vector<PieceCheck>& ch
   if (open > 0)
     why = std::to_string(open) + " of " + std::to_string(checks.size()) +
           " exact pieces are not closed balls (first: piece " + std::to_string(first) + ")";
-  if (pieces.exact.unlabelled > 0)
-    why += std::string(why.empty() ? "" : ", ") + std::to_string(pieces.exact.unlabelled) +
-           " skin fragments have no inside cell";
+  if (pieces.exact.dropped > 0)
+    why += std::string(why.empty() ? "" : ", ") + std::to_string(pieces.exact.dropped) +
+           " skin fragments have no piece";
   return why;
 }
 }  // namespace

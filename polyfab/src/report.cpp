@@ -164,10 +164,12 @@ void addPieces(Json& report, const Result& r) {
                                  {"singular_crossings", e.singularCrossings},
                                  {"inverted_tets", e.invertedTets},
                                  {"unlabelled_fragments", e.unlabelled},
+                                 {"dropped_fragments", e.dropped},
                                  {"steiner_points", e.steinerPoints},
                                  {"turned_elements", e.turnedElements},
                                  {"turned_after_untangling", e.turnedAfterUntangling},
-                                 {"untangled_vertices", e.untangledVertices}};
+                                 {"untangled_vertices", e.untangledVertices},
+                                 {"stitched_loops", e.stitchedLoops}};
   }
 }
 

@@ -16,6 +16,7 @@
 #include <random>
 #include <set>
 
+#include "reembed.h"
 #include "test_common.h"
 
 namespace {
@@ -235,11 +236,22 @@ TEST(ExactReal, CherchiAsmOutAtANonIntegerScale) {
   realPair("cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh", true, nullptr,
            256);
 }
+// A coarse lattice: snapping turns about 500 tets over (21 of 26 pieces closed with vertex
+// moves alone).
+TEST(ExactReal, CherchiHandOnACoarseLattice) {
+  realPair("cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh", true, nullptr,
+           64);
+}
 TEST(ExactReal, CherchiAsmIn) {
   realPair("cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh", true);
 }
+// Folded along polycube edges and with a triangle snapped flat onto one (its three vertices on
+// one edge line, across a corner): the chains are re-spaced, the charts re-embedded, the flat
+// triangle's fragments go to the pieces around them and the seam it leaves is stitched.
 TEST(ExactReal, FandiskSurface) {
-  realPair("huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj", false);
+  mapping::ExactStats stats;
+  realPair("huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj", true, &stats);
+  EXPECT_EQ(stats.dropped, 0u);
 }
 TEST(ExactReal, RockerArmSurface) {
   realPair("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj", false);
@@ -380,6 +392,125 @@ TEST(ExactUntangle, FoldedSurfaceTriangleIsTurnedBack) {
   EXPECT_GT(r.pieces.exact.turnedElements, 0u);
   EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
   expectExact(r);
+}
+
+}  // namespace
+
+namespace {
+
+// A snapped surface polycube and, per vertex, the planes it lies on and its neighbours.
+struct Folded {
+  ExactRun r;
+  std::vector<std::set<int>> planes, ring;
+  explicit Folded(unsigned seed) {
+    r.pair = perturbedExample("l", false, seed);
+    vdb::SnapOptions so;
+    so.scale = 1;
+    r.polycube = vdb::snapPolycube(r.pair, so);
+    const auto& P = r.polycube.points;
+    planes.resize(P.size());
+    ring.resize(P.size());
+    for (std::size_t t = 0; t < r.polycube.triangles.size(); ++t) {
+      const auto& f = r.polycube.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        planes[f[k]].insert(r.polycube.trianglePlane[t]);
+        ring[f[k]].insert(f[(k + 1) % 3]);
+        ring[f[(k + 1) % 3]].insert(f[k]);
+      }
+    }
+  }
+  std::size_t turned(const std::vector<Vector3d>& P) const {
+    std::size_t n = 0;
+    const auto& O = r.pair.polycubePoints;
+    for (std::size_t t = 0; t < r.polycube.triangles.size(); ++t) {
+      const auto& f = r.polycube.triangles[t];
+      const int a = vdb::facePlaneAxis(r.polycube.trianglePlane[t]);
+      const double want = (O[f[1]] - O[f[0]]).cross(O[f[2]] - O[f[0]])[a];
+      const double now = (P[f[1]] - P[f[0]]).cross(P[f[2]] - P[f[0]])[a];
+      n += !(want * now > 0);
+    }
+    return n;
+  }
+  // Re-embedded, only coordinates off a vertex's planes may change.
+  void expectOnPlanes(const std::vector<Vector3d>& before, const std::vector<Vector3d>& after) {
+    for (std::size_t v = 0; v < before.size(); ++v)
+      for (int code : planes[v]) {
+        const int a = vdb::facePlaneAxis(code);
+        EXPECT_EQ(before[v][a], after[v][a]) << "vertex " << v << " left its plane";
+      }
+  }
+  void mapAndExpectExact() {
+    r.lattice = vdb::rasterize(r.polycube);
+    r.decomposition = sweep::decompose(r.lattice, {});
+    r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
+    EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+    EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+    expectExact(r);
+  }
+};
+
+// A whole fan turned over: a face vertex thrown three times past its farthest neighbour. The
+// chart's Tutte patch puts it back inside its ring; nothing leaves its plane.
+TEST(ExactReembed, FoldedChartFanIsReembedded) {
+  Folded f(5);
+  auto& P = f.r.polycube.points;
+  int moved = -1;
+  for (std::size_t v = 0; v < P.size() && moved < 0; ++v)
+    if (f.planes[v].size() == 1 && f.ring[v].size() >= 5) moved = int(v);
+  ASSERT_GE(moved, 0);
+  const int axis = vdb::facePlaneAxis(*f.planes[moved].begin());
+  int far = *f.ring[moved].begin();
+  for (int u : f.ring[moved])
+    if ((P[u] - P[moved]).norm() > (P[far] - P[moved]).norm()) far = u;
+  Vector3d target = P[moved] + 3.0 * (P[far] - P[moved]);
+  target[axis] = P[moved][axis];
+  P[moved] = target;
+  ASSERT_GT(f.turned(P), 1u);
+  std::vector<Vector3d> points = P;
+  const auto stats = mapping::detail::reembedFolds(f.r.pair, f.r.polycube, points);
+  EXPECT_EQ(f.turned(points), 0u);
+  EXPECT_GE(stats.patches, 1u);
+  f.expectOnPlanes(P, points);
+  f.mapAndExpectExact();
+}
+
+// A vertex of a polycube edge pushed along its line past the next one: the chain runs back and
+// forth, turning triangles of both charts over. Re-spaced, it runs corner to corner again.
+TEST(ExactReembed, OutOfOrderEdgeChainIsRespaced) {
+  Folded f(7);
+  auto& P = f.r.polycube.points;
+  auto freeAxis = [&](int v) {
+    std::array<bool, 3> fixed{{false, false, false}};
+    for (int code : f.planes[v]) fixed[vdb::facePlaneAxis(code)] = true;
+    return fixed[0] + fixed[1] + fixed[2] == 2 ? int(std::find(fixed.begin(), fixed.end(), false) -
+                                                     fixed.begin())
+                                               : -1;
+  };
+  int moved = -1, next = -1, axis = -1;
+  for (std::size_t v = 0; v < P.size() && moved < 0; ++v) {
+    axis = freeAxis(int(v));
+    if (axis < 0) continue;
+    for (int u : f.ring[v])
+      if (freeAxis(u) == axis && f.planes[u] == f.planes[v]) {
+        // u beyond v on the line, with another chain vertex past u to keep the corner fixed
+        bool inner = false;
+        for (int w : f.ring[u])
+          inner |= w != int(v) && f.planes[w] == f.planes[u] && freeAxis(w) == axis;
+        if (inner) {
+          moved = int(v), next = u;
+          break;
+        }
+      }
+  }
+  ASSERT_GE(moved, 0);
+  P[moved][axis] = P[next][axis] + 0.5 * (P[next][axis] - P[moved][axis]);
+  ASSERT_GT(f.turned(P), 0u);
+  std::vector<Vector3d> points = P;
+  const auto stats = mapping::detail::reembedFolds(f.r.pair, f.r.polycube, points);
+  EXPECT_GE(stats.chains, 1u);
+  EXPECT_EQ(f.turned(points), 0u);
+  f.expectOnPlanes(P, points);
+  f.mapAndExpectExact();
 }
 
 }  // namespace

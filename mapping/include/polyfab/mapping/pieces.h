@@ -77,7 +77,9 @@ struct ExactStats {
   std::size_t unsplitPolygons = 0;    ///< kept whole within rounding of a plane (still conforming)
   std::size_t singularCrossings = 0;  ///< crossings of degenerate simplices (placed at centroids)
   std::size_t invertedTets = 0;       ///< sectioned polycube tets of non-positive volume
-  std::size_t unlabelled = 0;         ///< fragments with no inside cell at their place (dropped)
+  /// Skin fragments with no inside cell at their place (given the piece of the fragments
+  /// around them), and those of them no piece could take (dropped).
+  std::size_t unlabelled = 0, dropped = 0;
   std::size_t steinerPoints = 0;      ///< interior points of surface-pair interfaces
   /// Surface pairs: triangulations refused because the cut curve crossed a cut line (each
   /// retried once without the cut lines, which then crack; twice = no interface there).
@@ -86,6 +88,9 @@ struct ExactStats {
   /// the exact mapping moved vertices within their planes to turn them back (untangle.h).
   std::size_t turnedElements = 0, turnedAfterUntangling = 0;
   std::size_t untangledVertices = 0;  ///< polycube vertices it moved
+  /// Open loops left between two pieces where the snapped polycube is degenerate (its cut curve
+  /// has no area in lattice space), closed by a shared patch each (stitch.h).
+  std::size_t stitchedLoops = 0;
 };
 
 /// @brief All pieces over one shared vertex array: a lattice vertex used by several pieces has one

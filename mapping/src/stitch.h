@@ -1,0 +1,32 @@
+#pragma once
+/// @file stitch.h
+/// @brief Close the seams the exact interfaces miss where the polycube map is degenerate
+///        (private to the mapping module).
+///
+/// Where snapping collapses a sliver of the polycube onto a polycube edge (a triangle whose three
+/// vertices lie on one edge line, a fold along an edge), the skin's cut curve there has no area
+/// in lattice space: the plane triangulations cannot see it, and the two pieces on either side
+/// are left with matching open loops (real curves on the model). This pass closes each such
+/// loop with one shared patch:
+///
+///   std::size_t loops = stitchSeams(pieces);
+///
+/// An open edge u -> v of piece A whose reverse v -> u is an open edge of exactly one other
+/// piece B is a seam between A and B. The seams of each pair (A, B) are split into closed
+/// directed loops; each loop gets a fan around one new vertex (the loop's mean, in model and
+/// in lattice space), added to A and, reversed, to B as interface triangles. The patch is
+/// shared vertex for vertex, so the pieces' volumes still cancel exactly, and the skins are
+/// untouched. Loops that do not close (a seam shared with a third piece, unmatched edges) are
+/// left as they are, so the checks still see them. Serial and deterministic.
+
+#include <polyfab/mapping/pieces.h>
+
+#include <cstddef>
+
+namespace polyfab::mapping::detail {
+
+/// @brief Close matching open loops of exact pieces with shared patches; returns the loops
+///        closed.
+std::size_t stitchSeams(Pieces& pieces);
+
+}  // namespace polyfab::mapping::detail
