@@ -1,4 +1,3 @@
-#include <polyfab/detail/union_find.h>
 #include <polyfab/io/enum_names.h>
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
@@ -6,11 +5,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <map>
 #include <set>
 
 #include "clip.h"
 #include "exact_interfaces.h"
+#include "orphans.h"
 #include "piece_common.h"
 #include "stitch.h"
 #include "untangle.h"
@@ -128,76 +127,6 @@ int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
   return side != 0 ? cells.piece(cell) : -1;
 }
 
-// Pieces of fragments with no inside cell at their place (slivers, triangles snapping turned
-// over, flattened steps): the piece of a labelled fragment joined to them across edges that
-// lie on no cut plane (no interface can start there), else the piece of the most edges around
-// them, else the first inside cell around them.
-void labelOrphans(const std::vector<ClipFragment>& frags, const std::vector<ClipVertex>& vertices,
-                  const std::array<std::vector<double>, 3>& planes, const CellPieces& cells,
-                  std::vector<int>& piece, std::size_t& unlabelled, std::size_t& dropped) {
-  if (std::find(piece.begin(), piece.end(), -1) == piece.end()) return;
-  auto onCutPlane = [&](int u, int v) {
-    for (int a = 0; a < 3; ++a) {
-      const double x = vertices[u].point[a];
-      if (x == vertices[v].point[a] && std::binary_search(planes[a].begin(), planes[a].end(), x))
-        return true;
-    }
-    return false;
-  };
-  std::map<std::pair<int, int>, int> firstUse;
-  polyfab::detail::UnionFind sets(frags.size());
-  for (std::size_t f = 0; f < frags.size(); ++f) {
-    const auto& poly = frags[f].polygon;
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-      const int u = poly[k], v = poly[(k + 1) % poly.size()];
-      auto [it, inserted] = firstUse.try_emplace(std::minmax(u, v), int(f));
-      if (!inserted && !onCutPlane(u, v)) sets.unite(it->second, int(f));
-    }
-  }
-  std::vector<int> rootPiece(frags.size(), -1);
-  for (std::size_t f = 0; f < frags.size(); ++f)
-    if (piece[f] >= 0 && rootPiece[sets.find(int(f))] < 0) rootPiece[sets.find(int(f))] = piece[f];
-  // A group with no labelled fragment (bounded by cut-plane edges only: a sliver snapping
-  // collapsed onto a cut line) takes the piece it shares the most edges with, in rounds.
-  std::vector<std::pair<std::pair<int, int>, int>> uses;  // (edge, fragment)
-  for (std::size_t f = 0; f < frags.size(); ++f) {
-    const auto& poly = frags[f].polygon;
-    for (std::size_t k = 0; k < poly.size(); ++k)
-      uses.push_back({std::minmax(poly[k], poly[(k + 1) % poly.size()]), int(f)});
-  }
-  std::sort(uses.begin(), uses.end());
-  for (bool progress = true; progress;) {
-    progress = false;
-    std::map<int, std::map<int, int>> votes;  // orphan root -> piece -> shared edges
-    for (std::size_t i = 0; i + 1 < uses.size(); ++i) {
-      if (uses[i].first != uses[i + 1].first) continue;
-      const int r = sets.find(uses[i].second), q = sets.find(uses[i + 1].second);
-      if (r == q || (rootPiece[r] < 0) == (rootPiece[q] < 0)) continue;
-      if (rootPiece[r] < 0) ++votes[r][rootPiece[q]];
-      else ++votes[q][rootPiece[r]];
-    }
-    for (const auto& [root, counts] : votes) {
-      int best = -1, most = 0;
-      for (const auto& [p, n] : counts)
-        if (n > most) best = p, most = n;
-      rootPiece[root] = best;
-      progress = true;
-    }
-  }
-  for (std::size_t f = 0; f < frags.size(); ++f) {
-    if (piece[f] >= 0) continue;
-    ++unlabelled;
-    piece[f] = rootPiece[sets.find(int(f))];
-    if (piece[f] < 0) {
-      const Vector3d c = centroid(frags[f].polygon, vertices);
-      Eigen::Vector3i cell;
-      for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
-      piece[f] = cells.pieceNear(cell);
-      dropped += piece[f] < 0;
-    }
-  }
-}
-
 }  // namespace
 
 Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
@@ -256,8 +185,18 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   for (std::size_t f = 0; f < frags.size(); ++f)
     skinPieces[f] =
         skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
-  labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled,
-               pieces.exact.dropped);
+  const detail::OrphanCounts orphans = detail::labelOrphans(
+      frags, clipper.vertices(), planes,
+      [&](const ClipFragment& f) {
+        // The first inside cell around the fragment.
+        const Vector3d c = centroid(f.polygon, clipper.vertices());
+        Eigen::Vector3i cell;
+        for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
+        return cells.pieceNear(cell);
+      },
+      skinPieces);
+  pieces.exact.unlabelled = orphans.orphans;
+  pieces.exact.dropped = orphans.dropped;
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);
   pieces.exact.cutTriangles = clipper.stats().cutElements;
@@ -319,7 +258,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   }
   // Seams the planes could not see (degenerate folds of the snapped polycube), closed by
   // shared patches.
-  pieces.exact.stitchedLoops = detail::stitchSeams(pieces);
+  pieces.exact.stitchedLoops = detail::stitchSeams(planes, pieces);
   // Interface-only vertices (tet interiors) are not on the skin.
   std::vector<std::uint8_t> skinUse(pieces.points.size(), 0);
   for (const PieceMesh& mesh : pieces.pieces)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <map>
 
 namespace polyfab::mapping::detail {
 
@@ -54,17 +55,17 @@ class Surface {
     std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
     for (std::size_t t = 0; t < T.size(); ++t)
       for (int v : T[t]) mIncident[fill[v]++] = int(t);
-    std::vector<std::pair<std::uint64_t, int>> keyed;
-    keyed.reserve(3 * T.size());
+    // Each edge once, from its lower-numbered triangle; only edges of exactly two triangles.
     for (std::size_t t = 0; t < T.size(); ++t)
-      for (int k = 0; k < 3; ++k) keyed.push_back({key(T[t][k], T[t][(k + 1) % 3]), int(t)});
-    std::sort(keyed.begin(), keyed.end());
-    for (std::size_t i = 0; i < keyed.size();) {
-      std::size_t j = i;
-      while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
-      if (j - i == 2) mEdges.push_back({keyed[i].first, keyed[i].second, keyed[i + 1].second});
-      i = j;
-    }
+      for (int k = 0; k < 3; ++k) {
+        const int u = T[t][k], v = T[t][(k + 1) % 3];
+        int other = -1, count = 0;
+        for (int i = mFirst[u]; i < mFirst[u + 1]; ++i) {
+          const int s = mIncident[i];
+          if (s != int(t) && (T[s][0] == v || T[s][1] == v || T[s][2] == v)) other = s, ++count;
+        }
+        if (count == 1 && other > int(t)) mEdges.push_back({key(u, v), int(t), other});
+      }
   }
 
   struct Edge {
@@ -94,26 +95,33 @@ int freeAxes(const std::array<bool, 3>& fixed) { return !fixed[0] + !fixed[1] + 
 std::size_t respaceChains(const Surface& s, const std::vector<Vector3d>& model,
                           std::vector<Vector3d>& P) {
   const std::size_t n = P.size();
-  std::vector<std::vector<int>> crease(n);
+  std::vector<std::pair<int, int>> links;  // crease edges, both ways, sorted: (vertex, other)
   for (const auto& e : s.mEdges) {
     const int a0 = s.mAxis[e.t0], a1 = s.mAxis[e.t1];
     if (a0 < 0 || a1 < 0 || a0 == a1) continue;
-    crease[e.u()].push_back(e.v());
-    crease[e.v()].push_back(e.u());
+    links.push_back({e.u(), e.v()});
+    links.push_back({e.v(), e.u()});
   }
-  auto end = [&](int v) { return crease[v].size() != 2 || freeAxes(s.mFixed[v]) != 1; };
+  std::sort(links.begin(), links.end());
+  std::vector<int> first(n + 1, 0);
+  for (const auto& l : links) ++first[l.first + 1];
+  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+  auto degree = [&](int v) { return first[v + 1] - first[v]; };
+  auto creaseAt = [&](int v, int i) { return links[first[v] + i].second; };
+  auto end = [&](int v) { return degree(v) != 2 || freeAxes(s.mFixed[v]) != 1; };
   std::vector<std::uint8_t> walked(n, 0);
   std::size_t respaced = 0;
   std::vector<int> chain;
   for (std::size_t start = 0; start < n; ++start) {
-    if (crease[start].empty() || !end(int(start))) continue;
-    for (int next : crease[start]) {
+    if (degree(int(start)) == 0 || !end(int(start))) continue;
+    for (int i = 0; i < degree(int(start)); ++i) {
+      const int next = creaseAt(int(start), i);
       if (end(next) || walked[next]) continue;
       chain.assign({int(start), next});
       while (!end(chain.back())) {
         walked[chain.back()] = 1;
-        const auto& nb = crease[chain.back()];
-        chain.push_back(nb[0] == chain[chain.size() - 2] ? nb[1] : nb[0]);
+        const int at = chain.back(), a = creaseAt(at, 0), b = creaseAt(at, 1);
+        chain.push_back(a == chain[chain.size() - 2] ? b : a);
       }
       int axis = 0;
       while (s.mFixed[chain[1]][axis]) ++axis;
@@ -198,12 +206,9 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
   polyfab::detail::UnionFind charts(T.size());
   for (const auto& e : s.mEdges)
     if (code[e.t0] >= 0 && code[e.t0] == code[e.t1]) charts.unite(e.t0, e.t1);
-  std::vector<int> roots;  // charts with turned triangles, in order of their first triangle
-  std::vector<std::vector<int>> turnedOf(T.size());
+  std::map<int, std::vector<int>> turnedOf;  // chart root -> its turned triangles
   for (std::size_t t = 0; t < T.size(); ++t)
     if (s.turned(int(t), P)) turnedOf[charts.find(int(t))].push_back(int(t));
-  for (std::size_t t = 0; t < T.size(); ++t)
-    if (!turnedOf[t].empty()) roots.push_back(int(t));
   // A vertex the chart may move: on its plane only, every triangle of it in the chart.
   auto movable = [&](int v, int root) {
     if (freeAxes(s.mFixed[v]) != 2) return false;
@@ -230,10 +235,10 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
   std::vector<int> slot(P.size(), -1);
   std::vector<std::uint8_t> inPatch(P.size(), 0);
   std::size_t patches = 0;
-  for (const int root : roots) {
+  for (const auto& [root, turned] : turnedOf) {
     const int axis = s.mAxis[root];
     std::vector<int> ring;  // patch vertices, grown ring by ring
-    for (int t : turnedOf[root])
+    for (int t : turned)
       for (int v : T[t])
         if (!inPatch[v]) inPatch[v] = 1, ring.push_back(v);
     std::vector<int> free, bestFree;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <utility>
 
@@ -11,12 +12,19 @@ namespace {
 
 using Edge = std::pair<int, int>;  // directed: from, to
 
-// Edges u -> v of a piece that no triangle of it uses as v -> u (and that it uses once).
-std::vector<Edge> openEdges(const PieceMesh& mesh) {
+// Edges u -> v on a cut plane of a piece that no triangle of it uses as v -> u (and that it
+// uses once); onPlane: per vertex, bit a when its coordinate a is a cut plane.
+std::vector<Edge> openEdges(const PieceMesh& mesh, const std::vector<Eigen::Vector3d>& L,
+                            const std::vector<std::uint8_t>& onPlane) {
+  auto seam = [&](int u, int v) {
+    for (int a = 0; a < 3; ++a)
+      if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
+    return false;
+  };
   std::vector<Edge> directed;
-  directed.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+    for (int k = 0; k < 3; ++k)
+      if (seam(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
   std::sort(directed.begin(), directed.end());
   std::vector<Edge> open;
   for (std::size_t i = 0; i < directed.size(); ++i) {
@@ -69,10 +77,15 @@ std::vector<std::vector<int>> loopsOf(const std::vector<Edge>& edges) {
 
 }  // namespace
 
-std::size_t stitchSeams(Pieces& pieces) {
+std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces) {
+  const auto& L = pieces.exactLatticePoints;
+  std::vector<std::uint8_t> onPlane(L.size(), 0);
+  for (std::size_t v = 0; v < L.size(); ++v)
+    for (int a = 0; a < 3; ++a)
+      if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
   std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    for (const Edge& e : openEdges(pieces.pieces[p])) open.push_back({e, int(p)});
+    for (const Edge& e : openEdges(pieces.pieces[p], L, onPlane)) open.push_back({e, int(p)});
   if (open.empty()) return 0;
   std::sort(open.begin(), open.end());
   // Seams per piece pair (a < b), as a's edges.

@@ -9,9 +9,10 @@
 /// are left with matching open loops (real curves on the model). This pass closes each such
 /// loop with one shared patch:
 ///
-///   std::size_t loops = stitchSeams(pieces);
+///   std::size_t loops = stitchSeams(planes, pieces);
 ///
-/// An open edge u -> v of piece A whose reverse v -> u is an open edge of exactly one other
+/// Only edges on a cut plane are looked at (both ends on the plane). An open edge u -> v of
+/// piece A whose reverse v -> u is an open edge of exactly one other
 /// piece B is a seam between A and B. The seams of each pair (A, B) are split into closed
 /// directed loops; each loop gets a fan around one new vertex (the loop's mean, in model and
 /// in lattice space), added to A and, reversed, to B as interface triangles. The patch is
@@ -21,12 +22,14 @@
 
 #include <polyfab/mapping/pieces.h>
 
+#include <array>
 #include <cstddef>
+#include <vector>
 
 namespace polyfab::mapping::detail {
 
 /// @brief Close matching open loops of exact pieces with shared patches; returns the loops
 ///        closed.
-std::size_t stitchSeams(Pieces& pieces);
+std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces);
 
 }  // namespace polyfab::mapping::detail

@@ -1,8 +1,6 @@
 // CGAL's exact linear programming solver is included here only (slow headers).
 #include "untangle.h"
 
-#include "reembed.h"
-
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
@@ -11,6 +9,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "reembed.h"
 
 namespace polyfab::mapping::detail {
 
@@ -66,17 +66,56 @@ double measure(const Element& e, const std::vector<Vector3d>& P) {
 // otherwise take a minute; the relaxation and the centroid moves still run.
 constexpr std::size_t kMaxPrograms = 4096;
 
+// Rows of items per vertex in one array (compressed rows), built by counting.
+template <class T>
+class Rows {
+ public:
+  struct Row {
+    const T *b, *e;
+    const T* begin() const { return b; }
+    const T* end() const { return e; }
+    std::size_t size() const { return std::size_t(e - b); }
+    bool empty() const { return b == e; }
+  };
+  Row operator[](int v) const { return {mItems.data() + mFirst[v], mItems.data() + mFirst[v + 1]}; }
+
+  /// Rows of @a n vertices from (vertex, item) pairs given twice to @a each: once to count,
+  /// once to fill.
+  template <class Each>
+  void build(std::size_t n, Each&& each) {
+    mFirst.assign(n + 1, 0);
+    each([&](int v, const T&) { ++mFirst[v + 1]; });
+    for (std::size_t v = 0; v < n; ++v) mFirst[v + 1] += mFirst[v];
+    mItems.resize(mFirst.back());
+    std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
+    each([&](int v, const T& item) { mItems[fill[v]++] = item; });
+  }
+  /// Sorts each row and drops repeats.
+  void makeUnique() {
+    std::size_t out = 0;
+    for (std::size_t v = 0; v + 1 < mFirst.size(); ++v) {
+      auto b = mItems.begin() + mFirst[v], e = mItems.begin() + mFirst[v + 1];
+      std::sort(b, e);
+      e = std::unique(b, e);
+      mFirst[v] = int(out);
+      for (auto it = b; it != e; ++it) mItems[out++] = *it;
+    }
+    mFirst.back() = int(out);
+    mItems.resize(out);
+  }
+
+ private:
+  std::vector<int> mFirst{0};
+  std::vector<T> mItems;
+};
+
 class Untangler {
  public:
   Untangler(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
-      : mPoints(polycube.points),
-        mFree(polycube.points.size(), {{true, true, true}}),
-        mIncident(polycube.points.size()),
-        mNeighbours(polycube.points.size()) {
+      : mPoints(polycube.points), mFree(polycube.points.size(), {{true, true, true}}) {
     const auto& O = pair.polycubePoints;
     for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
       const auto& tri = polycube.triangles[t];
-      for (int k = 0; k < 3; ++k) link(tri[k], tri[(k + 1) % 3]);
       if (polycube.trianglePlane[t] < 0) continue;
       Element e;
       e.n = 3;
@@ -84,7 +123,7 @@ class Untangler {
       const Vector3d on = (O[tri[1]] - O[tri[0]]).cross(O[tri[2]] - O[tri[0]]);
       e.want = on[e.axis] < 0 ? -1 : 1;
       e.v = {tri[0], tri[1], tri[2], -1};
-      add(e);
+      mElements.push_back(e);
     }
     // Boundary vertices move within their planes only (those of unaligned triangles only, on
     // no plane, count in no cell and move freely).
@@ -94,14 +133,29 @@ class Untangler {
       Element e;
       e.n = 4;
       e.v = tet;
-      add(e);
-      for (int i = 0; i < 4; ++i)
-        for (int k = i + 1; k < 4; ++k) link(tet[i], tet[k]);
+      mElements.push_back(e);
     }
-    for (auto& n : mNeighbours) {
-      std::sort(n.begin(), n.end());
-      n.erase(std::unique(n.begin(), n.end()), n.end());
-    }
+  }
+
+  /// The incidence rows (only once some element is turned).
+  void connect(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
+    const std::size_t n = mPoints.size();
+    mIncident.build(n, [&](auto&& put) {
+      for (std::size_t id = 0; id < mElements.size(); ++id)
+        for (int k = 0; k < mElements[id].n; ++k) put(mElements[id].v[k], {int(id), k});
+    });
+    mNeighbours.build(n, [&](auto&& put) {
+      for (const auto& tri : polycube.triangles)
+        for (int k = 0; k < 3; ++k) {
+          put(tri[k], tri[(k + 1) % 3]);
+          put(tri[(k + 1) % 3], tri[k]);
+        }
+      for (const auto& tet : pair.tets)
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 4; ++k)
+            if (i != k) put(tet[i], tet[k]);
+    });
+    mNeighbours.makeUnique();
   }
 
   /// The folded chains and charts re-embedded (reembed.h), then the linear programs, with and
@@ -112,6 +166,7 @@ class Untangler {
     remeasure();
     const std::size_t before = countTurned();
     if (before == 0) return result(snapped, before);
+    connect(pair, polycube);
     reembedFolds(pair, polycube, mPoints);
     const std::vector<Vector3d> start = mPoints;
     remeasure();
@@ -128,17 +183,6 @@ class Untangler {
   }
 
  private:
-  void link(int a, int b) {
-    mNeighbours[a].push_back(b);
-    mNeighbours[b].push_back(a);
-  }
-
-  void add(const Element& e) {
-    const int id = int(mElements.size());
-    mElements.push_back(e);
-    for (int k = 0; k < e.n; ++k) mIncident[e.v[k]].push_back({id, k});
-  }
-
   Untangled result(const std::vector<Vector3d>& snapped, std::size_t before) const {
     Untangled out;
     out.turnedBefore = before;
@@ -237,11 +281,11 @@ class Untangler {
 
   std::vector<Vector3d> mPoints;
   std::vector<std::array<bool, 3>> mFree;
-  std::vector<std::vector<std::pair<int, int>>> mIncident;  // (element, slot)
+  Rows<std::pair<int, int>> mIncident;  // (element, slot)
   std::vector<Element> mElements;
-  std::size_t mPrograms = 0;                  // linear programs left to solve (about 1 ms each)
-  std::vector<std::uint8_t> mTurned;          // per element: not facing its way at mPoints
-  std::vector<std::vector<int>> mNeighbours;  // through edges of triangles and tets
+  std::size_t mPrograms = 0;          // linear programs left to solve (about 1 ms each)
+  std::vector<std::uint8_t> mTurned;  // per element: not facing its way at mPoints
+  Rows<int> mNeighbours;              // through edges of triangles and tets
 };
 
 // The centroid of v's neighbours (free coordinates only): taken when it turns more of v's

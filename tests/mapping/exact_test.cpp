@@ -482,9 +482,9 @@ TEST(ExactReembed, OutOfOrderEdgeChainIsRespaced) {
   auto freeAxis = [&](int v) {
     std::array<bool, 3> fixed{{false, false, false}};
     for (int code : f.planes[v]) fixed[vdb::facePlaneAxis(code)] = true;
-    return fixed[0] + fixed[1] + fixed[2] == 2 ? int(std::find(fixed.begin(), fixed.end(), false) -
-                                                     fixed.begin())
-                                               : -1;
+    return fixed[0] + fixed[1] + fixed[2] == 2
+               ? int(std::find(fixed.begin(), fixed.end(), false) - fixed.begin())
+               : -1;
   };
   int moved = -1, next = -1, axis = -1;
   for (std::size_t v = 0; v < P.size() && moved < 0; ++v) {

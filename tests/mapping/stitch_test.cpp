@@ -10,6 +10,9 @@ using polyfab::mapping::FaceTag;
 using polyfab::mapping::PieceMesh;
 using polyfab::mapping::Pieces;
 
+// The boxes' faces are on these planes (the shared face on x = 1).
+const std::array<std::vector<double>, 3> kPlanes{{{0, 1, 2}, {0, 1}, {0, 1}}};
+
 void addQuad(PieceMesh& m, int a, int b, int c, int d, FaceTag tag) {
   for (const auto& t : {std::array<int, 3>{a, b, c}, std::array<int, 3>{a, c, d}}) {
     m.triangles.push_back(t);
@@ -69,7 +72,7 @@ double volume(const Pieces& p, const PieceMesh& m) {
 TEST(Stitch, ClosesTheMatchingOpenLoopOfTwoPieces) {
   Pieces p = twoBoxes(true);
   for (const auto& check : polyfab::mapping::checkPieces(p)) EXPECT_FALSE(check.isBall());
-  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(p), 1u);
+  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(kPlanes, p), 1u);
   for (PieceMesh& m : p.pieces) m.volume = volume(p, m);  // as pieceStatistics() does
   for (const auto& check : polyfab::mapping::checkPieces(p))
     EXPECT_TRUE(check.isBall()) << check.describe();
@@ -87,7 +90,7 @@ TEST(Stitch, ClosesTheMatchingOpenLoopOfTwoPieces) {
 
 TEST(Stitch, LeavesClosedPiecesAndUnmatchedHolesAlone) {
   Pieces closed = twoBoxes(false);
-  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(closed), 0u);
+  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(kPlanes, closed), 0u);
   EXPECT_EQ(closed.points.size(), 12u);
   // A hole in one piece only has no partner loop: it stays open for the checks to see.
   Pieces one = twoBoxes(false);
@@ -96,7 +99,7 @@ TEST(Stitch, LeavesClosedPiecesAndUnmatchedHolesAlone) {
   m.triangleTags.erase(m.triangleTags.begin() + 6);
   m.triangleNeighbours.erase(m.triangleNeighbours.begin() + 6);
   m.triangleSources.erase(m.triangleSources.begin() + 6);
-  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(one), 0u);
+  EXPECT_EQ(polyfab::mapping::detail::stitchSeams(kPlanes, one), 0u);
   EXPECT_FALSE(polyfab::mapping::checkPieces(one)[0].isBall());
 }
 
