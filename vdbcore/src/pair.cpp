@@ -2,13 +2,13 @@
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/vdbcore/pair.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <sstream>
-#include <unordered_map>
 
 #include "volume_repair.h"
 
@@ -64,17 +64,6 @@ void checkIndicesAndPoints(const io::Mesh& m, const std::string& name) {
                        "remove degenerate faces");
 }
 
-struct EdgeKey {
-  int a, b;
-  bool operator==(const EdgeKey& o) const { return a == o.a && b == o.b; }
-};
-struct EdgeHash {
-  std::size_t operator()(const EdgeKey& k) const {
-    return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.a)) << 32) |
-                                      std::uint32_t(k.b));
-  }
-};
-
 // 1-based number of vertex @a v in the files: a copy made by the volume repair (index >= the
 // files' count) is named by the vertex it copies.
 std::string vertexName(int v, const std::vector<int>& copies, std::size_t fileCount) {
@@ -88,38 +77,35 @@ void checkClosedManifold(const std::vector<std::array<int, 3>>& tris, const std:
   const auto edgeName = [&](int a, int b) {
     return vertexName(a, copies, fileCount) + "-" + vertexName(b, copies, fileCount);
   };
-  // Count directed uses of each undirected edge: +1 for a<b direction, record both counts.
-  struct Uses {
-    int forward = 0, backward = 0;
-  };
-  std::unordered_map<EdgeKey, Uses, EdgeHash> edges;
-  edges.reserve(tris.size() * 2);
+  // Directed uses of each undirected edge, sorted by edge (then direction): the first bad
+  // edge of the scan is the smallest one, for any thread count.
+  std::vector<std::uint64_t> uses;  // lo << 33 | hi << 1 | (runs lo -> hi)
+  uses.reserve(3 * tris.size());
   for (const auto& t : tris)
     for (int i = 0; i < 3; ++i) {
-      int a = t[i], b = t[(i + 1) % 3];
+      const int a = t[i], b = t[(i + 1) % 3];
       if (a == b) continue;
-      auto& u = edges[{std::min(a, b), std::max(a, b)}];
-      (a < b ? u.forward : u.backward)++;
+      uses.push_back(std::uint64_t(std::uint32_t(std::min(a, b))) << 33 |
+                     std::uint64_t(std::uint32_t(std::max(a, b))) << 1 | std::uint64_t(a < b));
     }
-  // Deterministic report: pick the smallest offending edge.
-  const EdgeKey* worst = nullptr;
+  tbb::parallel_sort(uses.begin(), uses.end());
   std::string problem;
-  for (const auto& [k, u] : edges) {
-    std::string p;
-    int total = u.forward + u.backward;
+  for (std::size_t i = 0; i < uses.size() && problem.empty();) {
+    std::size_t j = i;
+    int forward = 0;
+    while (j < uses.size() && uses[j] >> 1 == uses[i] >> 1) forward += int(uses[j++] & 1);
+    const int total = int(j - i);
+    const int a = int(uses[i] >> 33), b = int((uses[i] >> 1) & 0xffffffffu);
     if (total == 1)
-      p = "is open: edge " + edgeName(k.a, k.b) + " has only one face";
+      problem = "is open: edge " + edgeName(a, b) + " has only one face";
     else if (total > 2)
-      p = "is non-manifold: edge " + edgeName(k.a, k.b) + " has " + std::to_string(total) +
-          " faces";
-    else if (u.forward != 1)
-      p = "is inconsistently oriented at edge " + edgeName(k.a, k.b);
-    if (!p.empty() && (!worst || std::tie(k.a, k.b) < std::tie(worst->a, worst->b))) {
-      worst = &k;
-      problem = p;
-    }
+      problem =
+          "is non-manifold: edge " + edgeName(a, b) + " has " + std::to_string(total) + " faces";
+    else if (forward != 1)
+      problem = "is inconsistently oriented at edge " + edgeName(a, b);
+    i = j;
   }
-  if (worst)
+  if (!problem.empty())
     throw InputError(name, 0, "the polycube surface " + problem,
                      "the polycube must be a closed, oriented 2-manifold; repair the mesh");
 }
