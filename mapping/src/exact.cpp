@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdlib>
 #include <set>
 
 #include "clip.h"
@@ -67,14 +68,27 @@ class CellPieces {
     const int label = mDecomposition.cellLabel[mLattice.cellIndex(cell[0], cell[1], cell[2])];
     return label >= 0 && label < int(mPieceOf.size()) ? mPieceOf[label] : -1;
   }
-  /// Piece of the first inside cell around @a cell (the 27 neighbours, in a fixed order).
-  int pieceNear(const Eigen::Vector3i& cell) const {
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int p = piece(cell + Eigen::Vector3i(dx, dy, dz));
-          if (p >= 0) return p;
-        }
+  /// Piece of the inside cell nearest to @a p among the 27 around its cell (ties in a fixed
+  /// order), -1 when none is inside.
+  int pieceNear(const Vector3d& p) const {
+    Eigen::Vector3i cell;
+    for (int a = 0; a < 3; ++a) cell[a] = cellAt(a, p[a]);
+    std::array<std::pair<double, int>, 27> order;  // (squared distance, neighbour number)
+    auto offset = [](int n) { return Eigen::Vector3i(n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1); };
+    for (int n = 0; n < 27; ++n) {
+      const Eigen::Vector3i c = cell + offset(n);
+      double d = 0;
+      for (int a = 0; a < 3; ++a) {
+        const auto& planes = mLattice.planes()[a];
+        if (c[a] < 0 || c[a] + 1 >= int(planes.size())) continue;
+        const double gap = std::max({planes[c[a]] - p[a], p[a] - planes[c[a] + 1], 0.0});
+        d += gap * gap;
+      }
+      order[n] = {d, n};
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [d, n] : order)
+      if (const int q = piece(cell + offset(n)); q >= 0) return q;
     return -1;
   }
 
@@ -188,11 +202,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   const detail::OrphanCounts orphans = detail::labelOrphans(
       frags, clipper.vertices(), planes,
       [&](const ClipFragment& f) {
-        // The first inside cell around the fragment.
-        const Vector3d c = centroid(f.polygon, clipper.vertices());
-        Eigen::Vector3i cell;
-        for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
-        return cells.pieceNear(cell);
+        return cells.pieceNear(centroid(f.polygon, clipper.vertices()));
       },
       skinPieces);
   pieces.exact.unlabelled = orphans.orphans;

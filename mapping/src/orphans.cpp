@@ -83,27 +83,24 @@ OrphanCounts labelOrphans(const std::vector<ClipFragment>& frags,
           members[id].push_back(g);
       });
   }
-  // Rounds: every group with labelled neighbours takes their piece at once.
+  // Rounds: every group with labelled neighbours across edges on no cut plane takes the piece
+  // of most of them, all at once (a fold inside its piece's skin, reached from its rim).
   std::vector<int> groupPiece(members.size(), -1);
   for (bool progress = true; progress;) {
-    progress = false;
     std::vector<std::pair<int, int>> decided;
     for (std::size_t id = 0; id < members.size(); ++id) {
       if (groupPiece[id] >= 0) continue;
-      std::map<int, std::array<int, 2>> votes;  // piece -> (across free edges, across any)
+      std::map<int, int> votes;  // piece -> edges shared
       for (int f : members[id])
         around.acrossEdges(f, [&](int g, int u, int v) {
+          if (onCutPlane(u, v)) return;
           const auto it = group.find(g);
           const int p = it == group.end() ? piece[g] : groupPiece[it->second];
-          if (p < 0 || (it != group.end() && it->second == int(id))) return;
-          auto& vote = votes[p];
-          vote[0] += !onCutPlane(u, v);
-          ++vote[1];
+          if (p >= 0 && (it == group.end() || it->second != int(id))) ++votes[p];
         });
-      int best = -1;
-      std::array<int, 2> most{{0, 0}};
-      for (const auto& [p, vote] : votes)
-        if (vote > most) best = p, most = vote;
+      int best = -1, most = 0;
+      for (const auto& [p, n] : votes)
+        if (n > most) best = p, most = n;
       if (best >= 0) decided.push_back({int(id), best});
     }
     for (const auto& [id, p] : decided) groupPiece[id] = p;

@@ -7,10 +7,11 @@
 /// snapping collapsed a sliver onto a polycube edge, turned a triangle over or flattened a step,
 /// that cell is outside the polycube and the fragment is an orphan. Orphans joined by edges on
 /// no cut plane form a group (no interface can start between them); each group takes the piece
-/// most of its labelled neighbours have across such edges, else across any edge (a group
-/// bounded by cut-plane edges only), in rounds, so groups next to groups are reached; ties go
-/// to the smaller piece. A group no labelled fragment reaches asks @a fallback per fragment.
-/// Only the orphans' own neighbourhoods are visited. Deterministic.
+/// most of its labelled neighbours across such edges have, in rounds, so groups behind groups
+/// are reached (ties go to the smaller piece). A group bounded by cut-plane edges only (a sliver
+/// on a cut line, a region the cut curve closes) asks @a fallback per fragment: the exact
+/// mapping gives the piece of the inside cell nearest to it. Only the orphans' own
+/// neighbourhoods are visited. Deterministic.
 
 #include <array>
 #include <cstddef>
