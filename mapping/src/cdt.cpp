@@ -3,13 +3,19 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
 #include <polyfab/io/error.h>
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <numeric>
+#include <optional>
+
+#include "segment_distance.h"
 
 namespace polyfab::mapping::detail {
 
@@ -52,46 +58,115 @@ void markDomains(Cdt& cdt) {
   }
 }
 
-double segmentDistance(const Point& p, const Point& a, const Point& b) {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(p.x() - a.x() - t * dx, p.y() - a.y() - t * dy);
-}
+// Grid points (integer multiples i h, j h) inside the region, not within a quarter of their
+// wanted spacing of a constraint of the face they fall in, in the order they are found.
+class SteinerPoints {
+ public:
+  SteinerPoints(const Cdt& cdt, const CdtInput& input) : mCdt(cdt), mInput(input) {
+    mH = input.steinerSpacing;
+    for (std::size_t s = 0; s < input.segments.size(); ++s)
+      if (input.sizing.empty() || input.sizing[s]) mSizing.push_back(input.segments[s]);
+    if (input.grading > 0) mDistance.emplace(input.points, mSizing, 4 * mH);
+  }
 
-// Grid points at multiples of the spacing, inside the region and not within a quarter spacing
-// of a constraint of the face they fall in.
+  std::vector<Point> find() {
+    Eigen::Vector2d lo = mInput.points[0], hi = lo;
+    for (const auto& p : mInput.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    mLo = {long(std::ceil(lo.x() / mH)), long(std::ceil(lo.y() / mH))};
+    mHi = {long(std::floor(hi.x() / mH)), long(std::floor(hi.y() / mH))};
+    if (!mDistance) {
+      for (long j = mLo[1]; j <= mHi[1]; ++j)
+        for (long i = mLo[0]; i <= mHi[0]; ++i) consider(i, j, mH);
+      return std::move(mFound);
+    }
+    // Blocks of 2^top grid steps (top: the coarsest level below the region's extent), each
+    // refined where its points may want a finer spacing (cf. wantedAtLeast()).
+    int top = 0;
+    while (top < 30 && std::max(mHi[0] - mLo[0], mHi[1] - mLo[1]) > (2L << top)) ++top;
+    const long side = 1L << top;
+    for (long bj = floorDiv(mLo[1], side); bj * side <= mHi[1]; ++bj)
+      for (long bi = floorDiv(mLo[0], side); bi * side <= mHi[0]; ++bi) {
+        if (inRange(bi * side, bj * side))
+          consider(bi * side, bj * side, std::min(wanted(bi, bj, side), double(side) * mH));
+        refine(bi * side, bj * side, top);
+      }
+    return std::move(mFound);
+  }
+
+ private:
+  static long floorDiv(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  bool inRange(long i, long j) const {
+    return i >= mLo[0] && i <= mHi[0] && j >= mLo[1] && j <= mHi[1];
+  }
+  Eigen::Vector2d at(long i, long j) const { return {double(i) * mH, double(j) * mH}; }
+  // Spacing wanted at grid point (i, j) * step, or more than @a limit when that is all it says.
+  double wanted(long i, long j, long step, double limit = 0) const {
+    const double cap = limit > 0 ? 2 * limit / mInput.grading : HUGE_VAL;
+    return std::max(mH, mInput.grading * (*mDistance)(at(i * step, j * step), cap));
+  }
+
+  // The points of level k - 1 (a multiple of 2^(k-1), not of 2^k) in the block of side 2^k
+  // grid steps at (i, j): kept where the spacing wanted is at most 2^(k-1) steps. Skipped with
+  // its sub-blocks when no point of the block can want that (the distance is 1-Lipschitz).
+  void refine(long i, long j, int k) {
+    if (k < 1) return;
+    const long half = 1L << (k - 1);
+    const double fine = double(half) * mH, radius = 0.70711 * double(2 * half) * mH;
+    const Eigen::Vector2d centre = at(i + half, j + half);
+    const double d = (*mDistance)(centre, (fine + mH) / mInput.grading + radius);
+    if (std::max(mH, mInput.grading * (d - radius)) > fine) return;
+    for (const auto& [a, b] : {std::pair{1, 0}, {0, 1}, {1, 1}}) {
+      const long pi = i + a * half, pj = j + b * half;
+      if (!inRange(pi, pj)) continue;
+      const double w = wanted(pi, pj, 1, fine);
+      if (w <= fine) consider(pi, pj, w);
+    }
+    for (const auto& [a, b] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}}) {
+      const long ci = i + a * half, cj = j + b * half;
+      if (ci <= mHi[0] && cj <= mHi[1] && ci + half >= mLo[0] && cj + half >= mLo[1])
+        refine(ci, cj, k - 1);
+    }
+  }
+
+  void consider(long i, long j, double spacing) {
+    const Point p(double(i) * mH, double(j) * mH);
+    Cdt::Locate_type type;
+    int li;
+    Cdt::Face_handle f = mCdt.locate(p, type, li, mHint);
+    if (f != Cdt::Face_handle()) mHint = f;
+    if (type != Cdt::FACE || mCdt.is_infinite(f)) return;
+    if (mInput.allFaces ? f->info() <= 0 : f->info() % 2 != 1) return;
+    for (int e = 0; e < 3; ++e) {
+      if (!mCdt.is_constrained({f, e})) continue;
+      const auto &a = f->vertex(mCdt.cw(e))->point(), &b = f->vertex(mCdt.ccw(e))->point();
+      if (pointSegmentDistance({p.x(), p.y()}, {a.x(), a.y()}, {b.x(), b.y()}) < 0.25 * spacing)
+        return;
+    }
+    mFound.push_back(p);
+  }
+
+  const Cdt& mCdt;
+  const CdtInput& mInput;
+  double mH = 0;
+  std::vector<std::array<int, 2>> mSizing;
+  std::optional<SegmentDistance> mDistance;
+  std::array<long, 2> mLo{0, 0}, mHi{0, 0};
+  Cdt::Face_handle mHint;
+  std::vector<Point> mFound;
+};
+
 std::size_t insertSteinerPoints(Cdt& cdt, const CdtInput& input,
                                 std::vector<Eigen::Vector2d>& out) {
-  const double h = input.steinerSpacing;
-  if (!(h > 0) || input.points.empty()) return 0;
-  Eigen::Vector2d lo = input.points[0], hi = lo;
-  for (const auto& p : input.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const long i0 = long(std::ceil(lo.x() / h)), i1 = long(std::floor(hi.x() / h));
-  const long j0 = long(std::ceil(lo.y() / h)), j1 = long(std::floor(hi.y() / h));
-  std::vector<Point> candidates;
-  for (long j = j0; j <= j1; ++j)
-    for (long i = i0; i <= i1; ++i) {
-      const Point p(double(i) * h, double(j) * h);
-      Cdt::Locate_type type;
-      int li;
-      Cdt::Face_handle f = cdt.locate(p, type, li);
-      if (type != Cdt::FACE || cdt.is_infinite(f)) continue;
-      if (input.allFaces ? f->info() <= 0 : f->info() % 2 != 1) continue;
-      bool near = false;
-      for (int e = 0; e < 3 && !near; ++e)
-        near = cdt.is_constrained({f, e}) &&
-               segmentDistance(p, f->vertex(cdt.cw(e))->point(), f->vertex(cdt.ccw(e))->point()) <
-                   0.25 * h;
-      if (!near) candidates.push_back(p);
-    }
-  for (const Point& p : candidates) {
-    Cdt::Vertex_handle v = cdt.insert(p);
+  if (!(input.steinerSpacing > 0) || input.points.empty()) return 0;
+  const std::vector<Point> points = SteinerPoints(cdt, input).find();
+  Cdt::Face_handle hint;
+  for (const Point& p : points) {
+    Cdt::Vertex_handle v = cdt.insert(p, hint);
+    hint = v->face();
     v->info() = int(out.size());
     out.emplace_back(p.x(), p.y());
   }
-  return candidates.size();
+  return points.size();
 }
 
 }  // namespace
@@ -102,12 +177,25 @@ CdtResult triangulateRegion(const CdtInput& input) {
   result.mergedInto.resize(input.points.size());
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles(input.points.size());
-  for (std::size_t i = 0; i < input.points.size(); ++i) {
+  // In Hilbert order, each located from the last (in id order a walk crosses the plane).
+  std::vector<Point> points;
+  points.reserve(input.points.size());
+  for (const auto& p : input.points) points.emplace_back(p.x(), p.y());
+  std::vector<std::ptrdiff_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  CGAL::hilbert_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<K, Point*>(points.data()),
+                     CGAL::Hilbert_sort_median_policy());
+  Cdt::Face_handle hint;
+  for (const std::ptrdiff_t i : order) {
     const std::size_t before = cdt.number_of_vertices();
-    handles[i] = cdt.insert(Point(input.points[i].x(), input.points[i].y()));
-    if (cdt.number_of_vertices() > before) handles[i]->info() = int(i);  // else: a duplicate
-    result.mergedInto[i] = handles[i]->info();
+    handles[i] = cdt.insert(points[i], hint);
+    hint = handles[i]->face();
+    // A duplicate is the vertex of its smallest id.
+    if (cdt.number_of_vertices() > before || handles[i]->info() > int(i))
+      handles[i]->info() = int(i);
   }
+  for (std::size_t i = 0; i < input.points.size(); ++i) result.mergedInto[i] = handles[i]->info();
   try {
     for (const auto& s : input.segments)
       if (handles[s[0]] != handles[s[1]]) cdt.insert_constraint(handles[s[0]], handles[s[1]]);

@@ -7,6 +7,7 @@
 ///
 ///   CdtInput in;  in.points = boundary vertices (2D); in.segments = boundary edges (id pairs)
 ///   in.steinerSpacing = h;            // optional interior points on an h-grid
+///   in.grading = g;                   // optional: spacing max(h, g x distance to the boundary)
 ///   CdtResult r = triangulateRegion(in);
 ///   // r.points: in.points (same ids), then the Steiner points
 ///   // r.triangles: counter-clockwise, covering the points inside an odd number of loops
@@ -19,6 +20,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace polyfab::mapping::detail {
@@ -27,6 +29,14 @@ struct CdtInput {
   std::vector<Eigen::Vector2d> points;
   std::vector<std::array<int, 2>> segments;  ///< the closed boundary loops, any orientation
   double steinerSpacing = 0;                 ///< grid spacing of interior points (0 = none)
+  /// Graded interior points (0 = the uniform h-grid, h = steinerSpacing): the spacing wanted at
+  /// a point is max(h, grading x its distance to the nearest sizing segment). The points are
+  /// those of the nested grids h 2^k Z^2 whose coarsest grid is no coarser than that spacing,
+  /// so the interior grows coarse away from the boundary and the number of points follows the
+  /// boundary's length in units of h, not the region's area.
+  double grading = 0;
+  /// Per segment: whether the size field grows away from it (empty = every segment).
+  std::vector<std::uint8_t> sizing;
   /// Return every finite triangle with its nesting level (CdtResult::levels) instead of those
   /// inside an odd number of loops; Steiner points then go into every face of level > 0.
   bool allFaces = false;

@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
 #include "cdt.h"
 
 namespace polyfab::mapping::detail {
@@ -17,6 +19,9 @@ namespace {
 
 using Eigen::Vector3d;
 using PlaneKey = std::pair<int, int>;  // (axis, plane index)
+
+// Interface spacing grows by this fraction of the distance to the skin's cut curve.
+constexpr double kGrading = 0.5;
 
 // Plane index of x on axis a, or -1 when x is not exactly a plane.
 int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {
@@ -57,8 +62,16 @@ class SurfaceInterfaces {
 
   void run() {
     mSegments = skinCutEdges(mPlanes, mPieces);
+    setSpacings();
     addLines();
-    for (const auto& [key, segments] : mSegments) triangulatePlane(key, segments);
+    // Each plane's triangulation on its own (in parallel), merged in plane order.
+    std::vector<const std::pair<const PlaneKey, std::set<std::array<int, 2>>>*> planes;
+    for (const auto& entry : mSegments) planes.push_back(&entry);
+    std::vector<PlaneTriangulation> done(planes.size());
+    tbb::parallel_for(std::size_t(0), planes.size(), [&](std::size_t i) {
+      done[i] = triangulatePlane(planes[i]->first, planes[i]->second);
+    });
+    for (std::size_t i = 0; i < planes.size(); ++i) mergePlane(planes[i]->first, done[i]);
     placeVertices();
   }
 
@@ -68,6 +81,34 @@ class SurfaceInterfaces {
     mPieces.exactLatticePoints.push_back(lattice);
     mPieces.onSkin.push_back(0);
     return int(mPieces.points.size()) - 1;
+  }
+
+  // Finest interface spacing per plane: quadSize x the median length of its cut curve's
+  // segments (lattice units), so the interfaces follow the model's resolution, not the
+  // lattice's; the median over every plane where a plane has no skin segment.
+  void setSpacings() {
+    const auto& L = mPieces.exactLatticePoints;
+    std::vector<double> all, lengths;
+    for (const auto& [key, segments] : mSegments) {
+      lengths.clear();
+      for (const auto& e : segments) lengths.push_back((L[e[0]] - L[e[1]]).norm());
+      all.insert(all.end(), lengths.begin(), lengths.end());
+      mSpacing[key] = median(lengths);
+    }
+    mDefaultSpacing = median(all);
+    const double q = std::max(1, mOptions.quadSize);
+    for (auto& [key, h] : mSpacing) h *= q;
+    mDefaultSpacing *= q;
+  }
+  static double median(std::vector<double>& values) {
+    if (values.empty()) return 1;
+    auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
+    std::nth_element(values.begin(), mid, values.end());
+    return *mid > 0 ? *mid : 1;
+  }
+  double spacing(const PlaneKey& key) const {
+    const auto it = mSpacing.find(key);
+    return it != mSpacing.end() ? it->second : mDefaultSpacing;
   }
 
   bool insideAround(const Vector3d& p, int a, int b) const {
@@ -95,9 +136,9 @@ class SurfaceInterfaces {
             lines[{a, on[a], b, on[b]}].push_back({L[v][3 - a - b], int(v)});
     }
     std::map<std::array<double, 3>, int> triple;
-    const double h = std::max(1, mOptions.quadSize);
     for (auto& [key, points] : lines) {
       const int a = key[0], b = key[2], f = 3 - a - b;
+      const double h = std::min(spacing({a, key[1]}), spacing({b, key[3]}));
       std::sort(points.begin(), points.end());
       for (std::size_t i = 0; i + 1 < points.size(); ++i) {
         const double z0 = points[i].first, z1 = points[i + 1].first;
@@ -109,10 +150,8 @@ class SurfaceInterfaces {
         std::vector<double> stops;
         for (double c : mPlanes[f])
           if (c > z0 && c < z1) stops.push_back(c);
-        for (double z = std::ceil(z0 / h) * h; z < z1; z += h)
-          if (z - z0 > 0.25 * h && z1 - z > 0.25 * h) stops.push_back(z);
         std::sort(stops.begin(), stops.end());
-        stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+        gradedStops(z0, z1, h, stops);
         for (double z : stops) {
           Vector3d p = mid;
           p[f] = z;
@@ -136,11 +175,47 @@ class SurfaceInterfaces {
     }
   }
 
-  void triangulatePlane(const PlaneKey& key, const std::set<std::array<int, 2>>& segments,
-                        bool retry = true) {
-    const int a = key.first, u = (a + 1) % 3, v = (a + 2) % 3;
-    const double value = mPlanes[a][key.second];
+  // Points along a cut line from z0 to z1 between the plane crossings @a stops (sorted), spaced
+  // as the planes' triangulations are: h near the ends (on the cut curve), growing by
+  // kGrading of the distance to the nearer end; none within a quarter spacing of a stop.
+  static void gradedStops(double z0, double z1, double h, std::vector<double>& stops) {
+    std::vector<double> out;
+    const double half = 0.5 * (z1 - z0);
+    double t = h, last = 0;
+    while (t < half - 0.5 * std::max(h, kGrading * t)) {
+      out.push_back(z0 + t), out.push_back(z1 - t);
+      last = t;
+      t += std::max(h, kGrading * t);
+    }
+    if (half - last > 0.75 * std::max(h, kGrading * last)) out.push_back(z0 + half);
+    std::sort(out.begin(), out.end());
+    std::vector<double> merged;
+    for (double z : out) {
+      const double w = 0.25 * std::max(h, kGrading * std::min(z - z0, z1 - z));
+      const auto near = std::lower_bound(stops.begin(), stops.end(), z - w);
+      if (near == stops.end() || *near > z + w) merged.push_back(z);
+    }
+    merged.insert(merged.end(), stops.begin(), stops.end());
+    std::sort(merged.begin(), merged.end());
+    merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+    stops = std::move(merged);
+  }
+
+  // One plane's triangulation, its local point ids (CdtResult's first points) and how often it
+  // failed. Reads only shared state, so planes run in parallel.
+  struct PlaneTriangulation {
     std::vector<int> ids;
+    CdtResult cdt;
+    std::size_t failed = 0;
+    bool empty = false;
+  };
+
+  PlaneTriangulation triangulatePlane(const PlaneKey& key,
+                                      const std::set<std::array<int, 2>>& segments,
+                                      bool retry = true) const {
+    const int a = key.first, u = (a + 1) % 3, v = (a + 2) % 3;
+    PlaneTriangulation out;
+    std::vector<int>& ids = out.ids;
     for (const auto& e : segments) ids.insert(ids.end(), e.begin(), e.end());
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
@@ -150,23 +225,38 @@ class SurfaceInterfaces {
     auto local = [&](int id) {
       return int(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
     };
-    for (const auto& e : segments) in.segments.push_back({local(e[0]), local(e[1])});
-    in.steinerSpacing = std::max(1, mOptions.quadSize);
+    for (const auto& e : segments) {
+      in.segments.push_back({local(e[0]), local(e[1])});
+      in.sizing.push_back(!mLineSegments.count(e));  // the size field grows from the skin
+    }
+    in.steinerSpacing = spacing(key);
+    in.grading = kGrading;
     in.allFaces = true;
-    CdtResult r;
     try {
-      r = triangulateRegion(in);
+      out.cdt = triangulateRegion(in);
     } catch (const GeometryError&) {
       // The skin's cut curve crosses a cut line (a folded snapped surface): once more without
       // the lines, which then crack; without a retry left, the plane has no interface.
-      ++mPieces.exact.failedPlanes;
-      if (!retry) return;
+      if (!retry) return PlaneTriangulation{{}, {}, 1, true};
       std::set<std::array<int, 2>> skinOnly;
       for (const auto& e : segments)
         if (!mLineSegments.count(e)) skinOnly.insert(e);
-      triangulatePlane(key, skinOnly, false);
-      return;
+      PlaneTriangulation again = triangulatePlane(key, skinOnly, false);
+      ++again.failed;
+      return again;
     }
+    return out;
+  }
+
+  // Steiner points become vertices and each triangle goes to the pieces on its two sides.
+  void mergePlane(const PlaneKey& key, const PlaneTriangulation& plane) {
+    mPieces.exact.failedPlanes += plane.failed;
+    if (plane.empty) return;
+    const int a = key.first, u = (a + 1) % 3, v = (a + 2) % 3;
+    const double value = mPlanes[a][key.second];
+    const CdtResult& r = plane.cdt;
+    const auto& ids = plane.ids;
+    const auto& L = mPieces.exactLatticePoints;
     mPieces.exact.steinerPoints += r.steinerPoints;
     std::vector<int> global(r.points.size());
     for (std::size_t i = 0; i < r.points.size(); ++i) {
@@ -240,6 +330,8 @@ class SurfaceInterfaces {
   const ExactOptions& mOptions;
   Pieces& mPieces;
   std::map<PlaneKey, std::set<std::array<int, 2>>> mSegments;
+  std::map<PlaneKey, double> mSpacing;  ///< finest interface spacing per plane (lattice units)
+  double mDefaultSpacing = 1;
   std::set<std::array<int, 2>> mLineSegments;  ///< segments on cut lines (shared by two planes)
   std::map<std::array<int, 4>, std::set<int>> mPatches;
 };
