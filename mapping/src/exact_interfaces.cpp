@@ -2,14 +2,13 @@
 
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/interfaces.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
-
-#include <tbb/parallel_for.h>
 
 #include "cdt.h"
 

@@ -23,8 +23,8 @@ SegmentDistance::SegmentDistance(const std::vector<Eigen::Vector2d>& points,
     for (int v : s) lo = lo.cwiseMin(mPoints[v]), hi = hi.cwiseMax(mPoints[v]);
   const Eigen::Vector2d extent = hi - lo;
   constexpr double kMaxBuckets = 4.0 * (1 << 20);
-  mCell = std::max({cell, std::sqrt(extent.x() * extent.y() / kMaxBuckets),
-                    extent.maxCoeff() / 4096, 1e-300});
+  mCell = std::max(
+      {cell, std::sqrt(extent.x() * extent.y() / kMaxBuckets), extent.maxCoeff() / 4096, 1e-300});
   mLo = lo;
   for (int a = 0; a < 2; ++a) mDims[a] = std::max(1, int(std::floor(extent[a] / mCell)) + 1);
   // Counting sort of (bucket, segment) over the buckets each segment's box overlaps.

@@ -2,13 +2,15 @@
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/vdbcore/pair.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <sstream>
-#include <unordered_map>
 
 #include "volume_repair.h"
 
@@ -64,22 +66,25 @@ void checkIndicesAndPoints(const io::Mesh& m, const std::string& name) {
                        "remove degenerate faces");
 }
 
-struct EdgeKey {
-  int a, b;
-  bool operator==(const EdgeKey& o) const { return a == o.a && b == o.b; }
-};
-struct EdgeHash {
-  std::size_t operator()(const EdgeKey& k) const {
-    return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.a)) << 32) |
-                                      std::uint32_t(k.b));
-  }
-};
-
 // 1-based number of vertex @a v in the files: a copy made by the volume repair (index >= the
 // files' count) is named by the vertex it copies.
 std::string vertexName(int v, const std::vector<int>& copies, std::size_t fileCount) {
   const std::size_t i = std::size_t(v);
   return std::to_string((i < fileCount ? v : copies[i - fileCount]) + 1);
+}
+
+// The first edge of one vertex's half-edges (2 x other vertex + (uses it as a < b)) that is not
+// used once each way: {other vertex, forward uses, backward uses}, or {-1, 0, 0}. Sorts them.
+std::array<int, 3> firstBadEdge(std::int64_t* first, std::int64_t* last) {
+  std::sort(first, last);
+  for (std::int64_t* it = first; it != last;) {
+    int uses[2] = {0, 0};
+    std::int64_t* end = it;
+    for (; end != last && *end / 2 == *it / 2; ++end) ++uses[*end % 2];
+    if (uses[1] != 1 || uses[0] != 1) return {int(*it / 2), uses[1], uses[0]};
+    it = end;
+  }
+  return {-1, 0, 0};
 }
 
 // Closed, manifold, consistently oriented? Throws InputError naming the first bad edge.
@@ -88,40 +93,44 @@ void checkClosedManifold(const std::vector<std::array<int, 3>>& tris, const std:
   const auto edgeName = [&](int a, int b) {
     return vertexName(a, copies, fileCount) + "-" + vertexName(b, copies, fileCount);
   };
-  // Count directed uses of each undirected edge: +1 for a<b direction, record both counts.
-  struct Uses {
-    int forward = 0, backward = 0;
-  };
-  std::unordered_map<EdgeKey, Uses, EdgeHash> edges;
-  edges.reserve(tris.size() * 2);
+  // Half-edges bucketed by their smaller vertex (counting sort), as 2 x larger + (a < b):
+  // each bucket sorted and scanned in vertex order, so the first bad edge is the smallest.
+  int n = 0;
+  for (const auto& t : tris) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
+  std::vector<std::size_t> start(std::size_t(n) + 1, 0);
   for (const auto& t : tris)
-    for (int i = 0; i < 3; ++i) {
-      int a = t[i], b = t[(i + 1) % 3];
-      if (a == b) continue;
-      auto& u = edges[{std::min(a, b), std::max(a, b)}];
-      (a < b ? u.forward : u.backward)++;
-    }
-  // Deterministic report: pick the smallest offending edge.
-  const EdgeKey* worst = nullptr;
-  std::string problem;
-  for (const auto& [k, u] : edges) {
-    std::string p;
-    int total = u.forward + u.backward;
-    if (total == 1)
-      p = "is open: edge " + edgeName(k.a, k.b) + " has only one face";
-    else if (total > 2)
-      p = "is non-manifold: edge " + edgeName(k.a, k.b) + " has " + std::to_string(total) +
-          " faces";
-    else if (u.forward != 1)
-      p = "is inconsistently oriented at edge " + edgeName(k.a, k.b);
-    if (!p.empty() && (!worst || std::tie(k.a, k.b) < std::tie(worst->a, worst->b))) {
-      worst = &k;
-      problem = p;
-    }
+    for (int i = 0; i < 3; ++i)
+      if (t[i] != t[(i + 1) % 3]) ++start[std::size_t(std::min(t[i], t[(i + 1) % 3])) + 1];
+  for (std::size_t v = 0; v < std::size_t(n); ++v) start[v + 1] += start[v];
+  std::vector<std::int64_t> half(start.back());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& t : tris)
+      for (int i = 0; i < 3; ++i) {
+        const int a = t[i], b = t[(i + 1) % 3];
+        if (a != b)
+          half[fill[std::size_t(std::min(a, b))]++] = 2 * std::int64_t(std::max(a, b)) + (a < b);
+      }
   }
-  if (worst)
+  // Per vertex: its first bad edge's larger vertex and face uses (forward, backward); -1: none.
+  std::vector<std::array<int, 3>> bad(std::size_t(n), {-1, 0, 0});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, std::size_t(n), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t v = range.begin(); v < range.end(); ++v)
+                        bad[v] = firstBadEdge(half.data() + start[v], half.data() + start[v + 1]);
+                    });
+  for (std::size_t v = 0; v < bad.size(); ++v) {
+    const auto [b, forward, backward] = bad[v];
+    if (b < 0) continue;
+    const int total = forward + backward;
+    const std::string edge = edgeName(int(v), b);
+    const std::string problem =
+        total == 1  ? "is open: edge " + edge + " has only one face"
+        : total > 2 ? "is non-manifold: edge " + edge + " has " + std::to_string(total) + " faces"
+                    : "is inconsistently oriented at edge " + edge;
     throw InputError(name, 0, "the polycube surface " + problem,
                      "the polycube must be a closed, oriented 2-manifold; repair the mesh");
+  }
 }
 
 void surfaceTopology(const std::vector<std::array<int, 3>>& tris, std::size_t nPoints,
