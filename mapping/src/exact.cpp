@@ -3,10 +3,10 @@
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/exact.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <map>
 #include <set>
 
 #include "clip.h"
@@ -142,15 +142,31 @@ void labelOrphans(const std::vector<ClipFragment>& frags, const std::vector<Clip
     }
     return false;
   };
-  std::map<std::pair<int, int>, int> firstUse;
-  polyfab::detail::UnionFind sets(frags.size());
-  for (std::size_t f = 0; f < frags.size(); ++f) {
-    const auto& poly = frags[f].polygon;
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-      const int u = poly[k], v = poly[(k + 1) % poly.size()];
-      auto [it, inserted] = firstUse.try_emplace(std::minmax(u, v), int(f));
-      if (!inserted && !onCutPlane(u, v)) sets.unite(it->second, int(f));
+  // Fragments sharing an edge: edges bucketed by their smaller vertex (counting sort) as
+  // (larger vertex, fragment), each bucket sorted.
+  std::vector<std::size_t> start(vertices.size() + 1, 0);
+  auto forEdge = [&](auto&& visit) {
+    for (std::size_t f = 0; f < frags.size(); ++f) {
+      const auto& poly = frags[f].polygon;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const auto [u, v] = std::minmax(poly[k], poly[(k + 1) % poly.size()]);
+        visit(u, v, int(f));
+      }
     }
+  };
+  forEdge([&](int u, int, int) { ++start[std::size_t(u) + 1]; });
+  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  std::vector<std::pair<int, int>> uses(start.back());
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  forEdge([&](int u, int v, int f) { uses[fill[std::size_t(u)]++] = {v, f}; });
+  polyfab::detail::UnionFind sets(frags.size());
+  for (std::size_t u = 0; u + 1 < start.size(); ++u) {
+    const auto first = uses.begin() + std::ptrdiff_t(start[u]);
+    const auto last = uses.begin() + std::ptrdiff_t(start[u + 1]);
+    std::sort(first, last);
+    for (auto it = first; it != last && it + 1 != last; ++it)
+      if ((it + 1)->first == it->first && !onCutPlane(int(u), it->first))
+        sets.unite(it->second, (it + 1)->second);
   }
   std::vector<int> rootPiece(frags.size(), -1);
   for (std::size_t f = 0; f < frags.size(); ++f)
@@ -223,9 +239,10 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   for (std::size_t t = 0; t < polycube.triangles.size(); ++t)
     clipper.clipTriangle(int(t), polycube.triangles[t], frags);
   std::vector<int> skinPieces(frags.size());
-  for (std::size_t f = 0; f < frags.size(); ++f)
+  tbb::parallel_for(std::size_t(0), frags.size(), [&](std::size_t f) {
     skinPieces[f] =
         skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
+  });
   labelOrphans(frags, clipper.vertices(), planes, cells, skinPieces, pieces.exact.unlabelled);
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);

@@ -33,11 +33,18 @@ std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
   std::map<PlaneKey, std::set<std::array<int, 2>>> out;
   const auto& L = pieces.exactLatticePoints;
-  std::vector<std::array<int, 2>> directed;  // sorted, distinct (a set was most of the time)
+  // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
+  std::vector<std::array<int, 2>> directed;
+  auto onPlane = [&](int u, int v) {
+    for (int a = 0; a < 3; ++a)
+      if (L[u][a] == L[v][a] && planeOf(planes, a, L[u][a]) >= 0) return true;
+    return false;
+  };
   for (const PieceMesh& mesh : pieces.pieces) {
     directed.clear();
     for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+      for (int k = 0; k < 3; ++k)
+        if (onPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
     std::sort(directed.begin(), directed.end());
     directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
     for (const auto& e : directed) {
