@@ -1,9 +1,10 @@
-#include <polyfab/mapping/checks.h>
 #include <polyfab/detail/union_find.h>
 #include <polyfab/io/error.h>
+#include <polyfab/mapping/checks.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -46,56 +47,70 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
     for (int c = begin[f]; c < begin[f + 1]; ++c) faceOf[c] = int(f);
   auto next = [&](int c) { return c + 1 < begin[faceOf[c] + 1] ? c + 1 : begin[faceOf[c]]; };
 
-  // Directed edges (from, to, corner where `from` is the corner's vertex).
-  struct Half {
-    int lo, hi, from, corner;
-    bool operator<(const Half& o) const {
-      return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : corner < o.corner;
+  // Local vertex ids (a piece's vertices are mostly one range of the shared numbering).
+  int lo = std::numeric_limits<int>::max(), hi = -1;
+  for (int v : cornerVertex) lo = std::min(lo, v), hi = std::max(hi, v);
+  std::vector<int> local(cornerVertex.empty() ? 0 : std::size_t(hi - lo) + 1, -1);
+  std::vector<int> global;
+  for (int v : cornerVertex)
+    if (local[std::size_t(v - lo)] < 0) {
+      local[std::size_t(v - lo)] = int(global.size());
+      global.push_back(v);
     }
-  };
-  std::vector<Half> halves;
-  halves.reserve(cornerVertex.size());
-  std::vector<int> used = cornerVertex;
-  for (int c = 0; c < int(cornerVertex.size()); ++c) {
-    const int a = cornerVertex[c], b = cornerVertex[next(c)];
-    halves.push_back({std::min(a, b), std::max(a, b), a, c});
-  }
-  std::sort(halves.begin(), halves.end());
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  check.vertices = used.size();
+  check.vertices = global.size();
+  const int n = int(global.size());
+  auto localOf = [&](int corner) { return local[std::size_t(cornerVertex[corner] - lo)]; };
 
-  // Corners of one vertex are joined across each manifold edge; a vertex is manifold when its
-  // corners form one group.
+  // Corners bucketed by a local vertex (counting sort): key(c) in [0, n), value(c).
+  std::vector<int> start;
+  std::vector<std::pair<int, int>> items;
+  auto bucket = [&](auto&& key, auto&& value) {
+    start.assign(std::size_t(n) + 1, 0);
+    for (int c = 0; c < int(cornerVertex.size()); ++c) ++start[std::size_t(key(c)) + 1];
+    for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+    items.resize(cornerVertex.size());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int c = 0; c < int(cornerVertex.size()); ++c)
+      items[std::size_t(fill[key(c)]++)] = value(c);
+    for (int v = 0; v < n; ++v) std::sort(items.begin() + start[v], items.begin() + start[v + 1]);
+  };
+
+  // Edges: the half-edge of each corner (to the next corner's vertex) under its smaller local
+  // vertex, as (larger local vertex, corner). Corners of one vertex are joined across each
+  // manifold edge; a vertex is manifold when its corners form one group.
   polyfab::detail::UnionFind corners(cornerVertex.size());
   auto cornerOf = [&](int corner, int vertex) {
     // Corner of the face of `corner` that sits at `vertex` (either end of that edge).
     return cornerVertex[corner] == vertex ? corner : next(corner);
   };
-  for (std::size_t i = 0; i < halves.size();) {
-    std::size_t j = i;
-    while (j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi) ++j;
-    ++check.edges;
-    const std::size_t count = j - i;
-    if (count == 1) ++check.boundaryEdges;
-    if (count > 2) ++check.nonManifoldEdges;
-    if (count == 2) {
-      if (halves[i].from == halves[i + 1].from) ++check.misorientedEdges;
-      for (int vertex : {halves[i].lo, halves[i].hi})
-        corners.unite(cornerOf(halves[i].corner, vertex), cornerOf(halves[i + 1].corner, vertex));
+  bucket([&](int c) { return std::min(localOf(c), localOf(next(c))); },
+         [&](int c) {
+           return std::pair{std::max(localOf(c), localOf(next(c))), c};
+         });
+  for (int u = 0; u < n; ++u)
+    for (int i = start[u]; i < start[u + 1];) {
+      int j = i;
+      while (j < start[u + 1] && items[j].first == items[i].first) ++j;
+      ++check.edges;
+      const int count = j - i;
+      if (count == 1) ++check.boundaryEdges;
+      if (count > 2) ++check.nonManifoldEdges;
+      if (count == 2) {
+        const int c0 = items[i].second, c1 = items[i + 1].second;
+        if (cornerVertex[c0] == cornerVertex[c1]) ++check.misorientedEdges;
+        for (int vertex : {global[u], global[items[i].first]})
+          corners.unite(cornerOf(c0, vertex), cornerOf(c1, vertex));
+      }
+      i = j;
     }
-    i = j;
-  }
-  std::vector<std::pair<int, int>> vertexRoots;  // (vertex, corner root)
-  vertexRoots.reserve(cornerVertex.size());
-  for (int c = 0; c < int(cornerVertex.size()); ++c)
-    vertexRoots.emplace_back(cornerVertex[c], corners.find(c));
-  std::sort(vertexRoots.begin(), vertexRoots.end());
-  vertexRoots.erase(std::unique(vertexRoots.begin(), vertexRoots.end()), vertexRoots.end());
-  for (std::size_t i = 1; i < vertexRoots.size(); ++i)
-    if (vertexRoots[i].first == vertexRoots[i - 1].first &&
-        (i < 2 || vertexRoots[i - 2].first != vertexRoots[i].first))
-      ++check.nonManifoldVertices;
+  // Non-manifold vertices: corners of one vertex in more than one group.
+  bucket(localOf, [&](int c) { return std::pair{corners.find(c), 0}; });
+  for (int v = 0; v < n; ++v)
+    for (int i = start[v] + 1; i < start[v + 1]; ++i)
+      if (items[i].first != items[start[v]].first) {
+        ++check.nonManifoldVertices;
+        break;
+      }
 
   check.closed = check.boundaryEdges == 0 && check.nonManifoldEdges == 0;
   check.manifold = check.closed && check.nonManifoldVertices == 0;

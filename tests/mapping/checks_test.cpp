@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
-#include <polyfab/mapping/checks.h>
 #include <polyfab/io/error.h>
+#include <polyfab/mapping/checks.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
 
 namespace {
 
@@ -72,6 +77,129 @@ TEST(CheckPiece, FindsHolesFlipsAndPinches) {
   inward.pieces[0].volume = -1;
   EXPECT_FALSE(checkPiece(inward, 0).outward);
   EXPECT_THROW(checkPiece(inward, 1), polyfab::InputError);
+}
+
+// Brute-force twin of checkPiece's counts: edges from a map of every face side, a vertex's
+// corners joined by a search over the faces around it.
+polyfab::mapping::PieceCheck referenceCheck(const polyfab::mapping::PieceMesh& piece) {
+  std::vector<std::vector<int>> faces;
+  for (const auto& q : piece.quads) faces.emplace_back(q.begin(), q.end());
+  for (const auto& t : piece.triangles) faces.emplace_back(t.begin(), t.end());
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> sides;  // -> (face, from)
+  std::set<int> vertices;
+  for (int f = 0; f < int(faces.size()); ++f)
+    for (std::size_t k = 0; k < faces[f].size(); ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % faces[f].size()];
+      sides[std::minmax(a, b)].push_back({f, a});
+      vertices.insert(a);
+    }
+  polyfab::mapping::PieceCheck c;
+  c.vertices = vertices.size();
+  c.edges = sides.size();
+  for (const auto& [edge, uses] : sides) {
+    c.boundaryEdges += uses.size() == 1;
+    c.nonManifoldEdges += uses.size() > 2;
+    c.misorientedEdges += uses.size() == 2 && uses[0].second == uses[1].second;
+  }
+  for (int v : vertices) {
+    // Corners of v: (face, position); two are joined when their faces share a manifold edge
+    // at v (the side into or out of v in each).
+    std::vector<std::pair<int, int>> mine;
+    for (int f = 0; f < int(faces.size()); ++f)
+      for (int k = 0; k < int(faces[f].size()); ++k)
+        if (faces[f][k] == v) mine.push_back({f, k});
+    auto neighbours = [&](std::pair<int, int> corner) {
+      const auto& face = faces[corner.first];
+      const int n = int(face.size());
+      return std::array<int, 2>{face[(corner.second + 1) % n], face[(corner.second + n - 1) % n]};
+    };
+    std::vector<int> seen(mine.size(), 0), stack{0};
+    seen[0] = 1;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      for (int w : neighbours(mine[i])) {
+        const auto& uses = sides[std::minmax(v, w)];
+        if (uses.size() != 2) continue;
+        for (std::size_t j = 0; j < mine.size(); ++j)
+          if (!seen[j] && (mine[j].first == uses[0].first || mine[j].first == uses[1].first) &&
+              mine[j].first != mine[i].first) {
+            const auto nj = neighbours(mine[j]);
+            if (nj[0] == w || nj[1] == w) seen[j] = 1, stack.push_back(int(j));
+          }
+      }
+    }
+    c.nonManifoldVertices += std::count(seen.begin(), seen.end(), 0) > 0;
+  }
+  c.euler = int(c.vertices) - int(c.edges) + int(faces.size());
+  return c;
+}
+
+// Random damage to a few cubes' surfaces (faces dropped, doubled, flipped, split into
+// triangles; vertices glued), ids offset into a larger numbering.
+TEST(CheckPiece, AgreesWithABruteForceTwinOnDamagedMeshes) {
+  std::mt19937 rng(11);
+  std::array<int, 4> seen{};  // rounds with pinches, misoriented, open, non-manifold edges
+  for (int round = 0; round < 300; ++round) {
+    Pieces pieces;
+    pieces.points.resize(std::size_t(rng() % 50));
+    const int cubes = 1 + int(rng() % 3);
+    for (int k = 0; k < cubes; ++k) addCube(pieces, Eigen::Vector3d(k, 0, 0));
+    auto& piece = pieces.pieces[0];
+    std::vector<std::array<int, 4>> quads;
+    for (auto q : piece.quads) {
+      switch (rng() % 12) {
+        case 0:
+          break;  // dropped
+        case 1:
+          quads.push_back(q), quads.push_back(q);
+          break;
+        case 2:
+          quads.push_back({q[0], q[3], q[2], q[1]});
+          break;
+        case 3:
+        case 4:
+          piece.triangles.push_back({q[0], q[1], q[2]});
+          piece.triangles.push_back({q[0], q[2], q[3]});
+          break;
+        default:
+          quads.push_back(q);
+      }
+    }
+    piece.quads = quads;
+    const int glue = int(rng() % 3), n = int(pieces.points.size());
+    for (int g = 0; g < glue; ++g) {
+      const int from = int(rng() % n), to = int(rng() % n);
+      for (auto& q : piece.quads)
+        for (int& v : q) v = v == from ? to : v;
+      for (auto& t : piece.triangles)
+        for (int& v : t) v = v == from ? to : v;
+    }
+    // Faces that gluing made degenerate (a vertex twice) are dropped: the twin's corner
+    // search assumes distinct corners per face.
+    auto distinct = [](const auto& f) {
+      return std::set<int>(f.begin(), f.end()).size() == f.size();
+    };
+    piece.quads.erase(std::remove_if(piece.quads.begin(), piece.quads.end(),
+                                     [&](const auto& f) { return !distinct(f); }),
+                      piece.quads.end());
+    piece.triangles.erase(std::remove_if(piece.triangles.begin(), piece.triangles.end(),
+                                         [&](const auto& f) { return !distinct(f); }),
+                          piece.triangles.end());
+    piece.volume = 1;
+    const auto fast = checkPiece(pieces, 0), slow = referenceCheck(piece);
+    SCOPED_TRACE("round " + std::to_string(round));
+    EXPECT_EQ(fast.vertices, slow.vertices);
+    EXPECT_EQ(fast.edges, slow.edges);
+    EXPECT_EQ(fast.boundaryEdges, slow.boundaryEdges);
+    EXPECT_EQ(fast.nonManifoldEdges, slow.nonManifoldEdges);
+    EXPECT_EQ(fast.misorientedEdges, slow.misorientedEdges);
+    EXPECT_EQ(fast.nonManifoldVertices, slow.nonManifoldVertices);
+    EXPECT_EQ(fast.euler, slow.euler);
+    seen[0] += slow.nonManifoldVertices > 0, seen[1] += slow.misorientedEdges > 0;
+    seen[2] += slow.boundaryEdges > 0, seen[3] += slow.nonManifoldEdges > 0;
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(seen[k], 10) << "damage kind " << k;
 }
 
 }  // namespace
