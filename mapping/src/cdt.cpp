@@ -134,7 +134,9 @@ class SteinerPoints {
     int li;
     Cdt::Face_handle f = mCdt.locate(p, type, li, mHint);
     if (f != Cdt::Face_handle()) mHint = f;
-    if (type != Cdt::FACE || mCdt.is_infinite(f)) return;
+    // On an unconstrained edge (a grid point on a diagonal): inserted there, splitting it.
+    const bool onEdge = type == Cdt::EDGE && !mCdt.is_constrained({f, li});
+    if ((type != Cdt::FACE && !onEdge) || mCdt.is_infinite(f)) return;
     if (mInput.allFaces ? f->info() <= 0 : f->info() % 2 != 1) return;
     for (int e = 0; e < 3; ++e) {
       if (!mCdt.is_constrained({f, e})) continue;

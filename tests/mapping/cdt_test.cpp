@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 #include <polyfab/io/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+
+#include "segment_distance.h"
 
 namespace {
 
@@ -78,6 +81,73 @@ TEST(Cdt, CrossingBoundariesAreRefused) {
   in.points = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
   in.segments = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};  // a bow tie
   EXPECT_THROW(triangulateRegion(in), polyfab::GeometryError);
+}
+
+// A square of side 64 h with its boundary at spacing h, minus a square hole.
+CdtInput gradedSquare(double h) {
+  CdtInput in;
+  addSquare(in, 0, 64 * h, 64, false);
+  addSquare(in, 24 * h, 40 * h, 16, true);
+  in.steinerSpacing = h;
+  in.grading = 0.5;
+  return in;
+}
+
+int trailingZeros(long i) {
+  if (i == 0) return 64;
+  int k = 0;
+  while (i % 2 == 0) i /= 2, ++k;
+  return k;
+}
+
+// Twin of the graded points' rule: a Steiner point of the h-grid sits on grids up to h 2^k
+// and is kept only when the spacing wanted there, max(h, grading x distance to the boundary),
+// is at most h 2^k; every such grid point inside the region and a quarter of that spacing
+// away from every segment is kept.
+TEST(Cdt, GradedPointsFollowTheRule) {
+  const double h = 0.75;
+  const CdtInput in = gradedSquare(h);
+  const CdtResult r = triangulateRegion(in);
+  const polyfab::mapping::detail::SegmentDistance distance(in.points, in.segments, h);
+  auto wanted = [&](const Eigen::Vector2d& p) { return std::max(h, 0.5 * distance(p, HUGE_VAL)); };
+  auto inside = [&](const Eigen::Vector2d& p) {
+    auto in = [&](double a, double b) { return p.x() > a && p.x() < b && p.y() > a && p.y() < b; };
+    return in(0, 64 * h) && !in(24 * h, 40 * h);
+  };
+  std::set<std::pair<long, long>> kept;
+  for (std::size_t i = in.points.size(); i < r.points.size(); ++i) {
+    const long gi = std::lround(r.points[i].x() / h), gj = std::lround(r.points[i].y() / h);
+    ASSERT_EQ(r.points[i], Eigen::Vector2d(double(gi) * h, double(gj) * h));
+    const int level = std::min({trailingZeros(gi), trailingZeros(gj), 6});  // 2^6: the top
+    EXPECT_LE(wanted(r.points[i]), h * double(1L << level)) << r.points[i].transpose();
+    EXPECT_TRUE(inside(r.points[i]));
+    kept.insert({gi, gj});
+  }
+  std::size_t required = 0;
+  for (long gj = 0; gj <= 64; ++gj)
+    for (long gi = 0; gi <= 64; ++gi) {
+      const Eigen::Vector2d p(double(gi) * h, double(gj) * h);
+      const int level = std::min({trailingZeros(gi), trailingZeros(gj), 6});
+      const double w = wanted(p);
+      if (!inside(p) || w > h * double(1L << level) || distance(p, HUGE_VAL) < 0.25 * w) continue;
+      ++required;
+      EXPECT_TRUE(kept.count({gi, gj})) << "grid point " << gi << " " << gj << " missing";
+    }
+  EXPECT_GT(required, 100u);
+  // Graded: far fewer points than the uniform grid's 64^2 - 16^2 interior ones.
+  EXPECT_LT(r.steinerPoints, 1500u);
+}
+
+// The interface triangulation of a region scaled by 4 with its spacing is the same mesh
+// scaled: its size follows the boundary's resolution, not the units (the lattice's R).
+TEST(Cdt, GradedMeshIsTheSameAtEveryScale) {
+  const CdtResult a = triangulateRegion(gradedSquare(0.5)), b = triangulateRegion(gradedSquare(2));
+  ASSERT_EQ(a.points.size(), b.points.size());
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(4 * a.points[i], b.points[i]);
+  std::set<std::array<int, 3>> ta(a.triangles.begin(), a.triangles.end());
+  const std::set<std::array<int, 3>> tb(b.triangles.begin(), b.triangles.end());
+  EXPECT_EQ(ta, tb);
 }
 
 }  // namespace

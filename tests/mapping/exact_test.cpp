@@ -157,20 +157,27 @@ INSTANTIATE_TEST_SUITE_P(Examples, ExactExamples,
                                                               "random:7"),
                                             ::testing::Bool()));
 
+// Volume pairs and surface pairs (whose interface planes are triangulated in parallel).
 TEST(Exact, SameBytesForAnyThreadCount) {
   const auto ex = polyfab::examples::makeExample("random:7", {2});
-  const auto pair = vdb::makePair(ex.modelVolume, ex.polycubeVolume);
-  ExactRun many = run(pair, sweep::CutMode::Paper, 1);
-  Pieces one;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = mapping::mapExact(many.pair, many.polycube, many.lattice, many.decomposition);
+  for (const auto& pair :
+       {vdb::makePair(ex.modelVolume, ex.polycubeVolume), perturbedExample("random:7", false, 5)}) {
+    SCOPED_TRACE(pair.isVolume() ? "volume" : "surface");
+    ExactRun many = run(pair, sweep::CutMode::Paper, 1);
+    Pieces one;
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+      one = mapping::mapExact(many.pair, many.polycube, many.lattice, many.decomposition);
+    }
+    ASSERT_EQ(one.points.size(), many.pieces.points.size());
+    for (std::size_t i = 0; i < one.points.size(); ++i)
+      ASSERT_EQ(one.points[i], many.pieces.points[i]);
+    for (std::size_t p = 0; p < one.pieces.size(); ++p)
+      EXPECT_EQ(one.pieces[p].triangles, many.pieces.pieces[p].triangles);
+    if (!pair.isVolume()) {
+      EXPECT_GT(many.pieces.exact.steinerPoints, 0u);
+    }
   }
-  ASSERT_EQ(one.points.size(), many.pieces.points.size());
-  for (std::size_t i = 0; i < one.points.size(); ++i)
-    ASSERT_EQ(one.points[i], many.pieces.points[i]);
-  for (std::size_t p = 0; p < one.pieces.size(); ++p)
-    EXPECT_EQ(one.pieces[p].triangles, many.pieces.pieces[p].triangles);
 }
 
 // The real pairs of ../shared/data: volume pairs must close; report the rest.
