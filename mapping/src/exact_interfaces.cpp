@@ -19,8 +19,8 @@ namespace {
 using Eigen::Vector3d;
 using PlaneKey = std::pair<int, int>;  // (axis, plane index)
 
-// Interface spacing grows by this fraction of the distance to the skin's cut curve.
-constexpr double kGrading = 0.5;
+// Interface spacing away from the skin: max(h, kGrading x the distance to its cut curve).
+constexpr double kGrading = 1.0;
 
 // Plane index of x on axis a, or -1 when x is not exactly a plane.
 int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {

@@ -2,6 +2,7 @@
 #include <polyfab/io/enum_names.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/polyfab.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <chrono>
@@ -57,7 +58,7 @@ Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
   p.bboxMax = m.bboxMax;
   p.volume = m.volume;
   std::unordered_map<int, int> local;
-  local.reserve(m.quads.size());
+  local.reserve(m.quads.size() + m.triangles.size());
   auto vertex = [&](int global) {
     auto [it, inserted] = local.emplace(global, int(p.vertices.size()));
     if (inserted) p.vertices.push_back(mapped.points[std::size_t(global)]);
@@ -81,7 +82,8 @@ Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
   for (std::size_t f = 0; f < m.triangles.size(); ++f) {
     const auto& t = m.triangles[f];
     const int a = vertex(t[0]), b = vertex(t[1]), c = vertex(t[2]);
-    p.triangles.push_back(mapped.mirrored ? std::array<int, 3>{a, c, b} : std::array<int, 3>{a, b, c});
+    p.triangles.push_back(mapped.mirrored ? std::array<int, 3>{a, c, b}
+                                          : std::array<int, 3>{a, b, c});
     p.tags.push_back(m.triangleTags[f]);
   }
   return p;
@@ -104,7 +106,8 @@ void checkPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> k
 /// Each mapped piece as its own mesh, checked, then the print plan where one is asked for.
 void finishPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> checks = {}) {
   r.pieces.resize(r.mapped.pieces.size());
-  for (std::size_t i = 0; i < r.pieces.size(); ++i) r.pieces[i] = compactPiece(r.mapped, i);
+  tbb::parallel_for(std::size_t(0), r.pieces.size(),
+                    [&](std::size_t i) { r.pieces[i] = compactPiece(r.mapped, i); });
   checkPieces(r, o, std::move(checks));
   r.reached = Stage::Pieces;
   if (o.print)
@@ -171,7 +174,8 @@ void fillBarePair(Result& r, io::TriMesh model, const std::string& name) {
   pair.report.components = r.surface.components;
   // Closed surface: E = 3F/2, so genus = components - (V - E + F) / 2 (used vertices only).
   const long long euler = (long long)(r.surface.vertices - r.surface.unusedVertices) -
-                          (long long)(3 * pair.boundary.size() / 2) + (long long)pair.boundary.size();
+                          (long long)(3 * pair.boundary.size() / 2) +
+                          (long long)pair.boundary.size();
   pair.report.genus = int(r.surface.components - euler / 2);
   pair.report.flipped = r.surface.flipped;
   pair.report.modelVolume = r.surface.volume;
@@ -182,7 +186,8 @@ void fillBarePair(Result& r, io::TriMesh model, const std::string& name) {
 
 void runBareStages(Result& r, io::TriMesh model, const std::string& name, const Options& o) {
   if (o.repair) {
-    model = timed(r, "repair", [&] { return vdbcore::repairSurface(model, o.repairOptions, &r.repair); });
+    model = timed(r, "repair",
+                  [&] { return vdbcore::repairSurface(model, o.repairOptions, &r.repair); });
     r.repaired = true;
     r.warnings.push_back("the surface was rebuilt from a level set at voxel " +
                          std::to_string(r.repair.voxelSize) +

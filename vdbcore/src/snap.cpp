@@ -1,7 +1,8 @@
 #include <polyfab/detail/union_find.h>
 #include <polyfab/io/error.h>
 #include <polyfab/vdbcore/snap.h>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -68,35 +69,43 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
     }
     dir[t] = axis * 2 + (nrm[axis] < 0 ? 1 : 0);
   }
-  // Triangles sharing an edge with the same direction are one chart. Half-edges sorted by
-  // (edge, triangle): the first triangle of an edge is its owner, every later one joins the
-  // owner's chart when they face the same way (a hash map of edges was most of snapping's time).
-  struct HalfEdge {
-    std::uint64_t edge;
-    int triangle;
-    bool operator<(const HalfEdge& o) const {
-      return edge < o.edge || (edge == o.edge && triangle < o.triangle);
-    }
-  };
-  std::vector<HalfEdge> halfEdges;
-  halfEdges.reserve(3 * n);
-  for (std::size_t t = 0; t < n; ++t) {
-    if (dir[t] < 0) continue;
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = std::uint32_t(T[t][i]), b = std::uint32_t(T[t][(i + 1) % 3]);
-      halfEdges.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), int(t)});
-    }
+  // Triangles sharing an edge with the same direction are one chart. Half-edges bucketed by
+  // their smaller vertex (counting sort) as (larger vertex, triangle), each bucket sorted: the
+  // first triangle of an edge is its owner, every later one joins the owner's chart when they
+  // face the same way (a hash map of edges, then one sort of every half-edge, was most of
+  // snapping's time).
+  const std::size_t vertices = P.size();
+  std::vector<std::size_t> start(vertices + 1, 0);
+  for (std::size_t t = 0; t < n; ++t)
+    if (dir[t] >= 0)
+      for (int i = 0; i < 3; ++i) ++start[std::size_t(std::min(T[t][i], T[t][(i + 1) % 3])) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<int, int>> halfEdges(start.back());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < n; ++t)
+      if (dir[t] >= 0)
+        for (int i = 0; i < 3; ++i) {
+          const auto [a, b] = std::minmax(T[t][i], T[t][(i + 1) % 3]);
+          halfEdges[fill[std::size_t(a)]++] = {b, int(t)};
+        }
   }
-  tbb::parallel_sort(halfEdges.begin(), halfEdges.end());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t v = range.begin(); v < range.end(); ++v)
+                        std::sort(halfEdges.begin() + std::ptrdiff_t(start[v]),
+                                  halfEdges.begin() + std::ptrdiff_t(start[v + 1]));
+                    });
   detail::UnionFind connected(n);
-  for (std::size_t i = 0; i < halfEdges.size();) {
-    std::size_t end = i + 1;
-    const int owner = halfEdges[i].triangle;
-    for (; end < halfEdges.size() && halfEdges[end].edge == halfEdges[i].edge; ++end)
-      if (dir[std::size_t(halfEdges[end].triangle)] == dir[std::size_t(owner)])
-        connected.unite(owner, halfEdges[end].triangle);
-    i = end;
-  }
+  for (std::size_t v = 0; v < vertices; ++v)
+    for (std::size_t i = start[v]; i < start[v + 1];) {
+      std::size_t end = i + 1;
+      const int owner = halfEdges[i].second;
+      for (; end < start[v + 1] && halfEdges[end].first == halfEdges[i].first; ++end)
+        if (dir[std::size_t(halfEdges[end].second)] == dir[std::size_t(owner)])
+          connected.unite(owner, halfEdges[end].second);
+      i = end;
+    }
   std::vector<Chart> charts;
   std::vector<int> rootChart(n, -1);
   triangleChart.assign(n, -1);
