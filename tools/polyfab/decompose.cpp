@@ -161,7 +161,9 @@ Runner addDecomposeCommand(CLI::App& app) {
                "Leave timings out of the report (byte-identical "
                "reports across runs)");
   app.add_option("-Q,--quad-size", args->quadSize,
-                 "Boundary quads of at most Q lattice cells per side")
+                 "Lattice skin: boundary quads of at most Q lattice cells per side; exact skin "
+                 "of a surface pair: interface triangles Q x the cut curve's segments near the "
+                 "skin, coarser inward")
       ->capture_default_str();
   app.add_option("--skin", args->skin,
                  "exact: the model's own triangles cut at the cut planes (output follows the "

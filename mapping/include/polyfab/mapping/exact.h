@@ -13,7 +13,9 @@ namespace polyfab::mapping {
 /// @brief Options of mapExact().
 struct ExactOptions {
   InterfaceMode interfaces = InterfaceMode::Smooth;
-  /// Surface pairs: interior interface points on a grid of this many lattice cells.
+  /// Surface pairs: interface spacing near the skin, in units of the plane's median cut-curve
+  /// segment (so it follows the model, not the lattice); farther in, the spacing is the distance
+  /// to the cut curve (at least this), so interfaces grow with the curve's length, not the area.
   int quadSize = 1;
   polyfab::Progress progress;
 };
@@ -29,8 +31,10 @@ struct ExactOptions {
 /// either side, mapped by the tet's affine map; crossings are computed once per (simplex,
 /// planes), so skins and interfaces share them and every piece closes without stitching.
 /// Interfaces of surface pairs: a constrained Delaunay triangulation of each planar patch,
-/// boundary on the skin's cut curve, interior by the harmonic extension (or the fitted plane in
-/// InterfaceMode::Planar). Serial and deterministic: the same output for any thread count.
+/// boundary on the skin's cut curve, graded Steiner points (ExactOptions::quadSize), interior
+/// by the harmonic extension (or the fitted plane in InterfaceMode::Planar). Planes and skin
+/// fragments are processed in parallel, merged in a fixed order: the same output for any
+/// thread count.
 /// @param pieceCuboids cuboid ids per piece; empty = one piece per cuboid
 /// @throw InputError for a bad piece list or a decomposition of another lattice; Cancelled.
 Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,

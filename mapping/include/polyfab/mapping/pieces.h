@@ -39,7 +39,10 @@ SkinMode skinModeFromString(const std::string& name);
 struct MappingOptions {
   /// Read by mapSkin() (exact.h); mapPieces() always resamples the lattice.
   SkinMode skin = SkinMode::Auto;
-  int quadSize = 1;  ///< boundary quads of at most this many lattice cells per side
+  /// Lattice skin: boundary quads of at most this many lattice cells per side. Exact skin,
+  /// surface pairs: interface triangles this many times the cut curve's median segment near
+  /// the skin, growing with the distance from it (ExactOptions::quadSize).
+  int quadSize = 1;
   InterfaceMode interfaces = InterfaceMode::Smooth;
   polyfab::Progress progress;
 };
