@@ -10,8 +10,8 @@
 //     (each triangle into 4; the polycube stays planar), written once beforehand, untimed.
 //     Counters: per-stage ms, model_triangles, output_bytes (all files written), output
 //     triangles, model_triangles_per_s (end to end), peak_rss_MiB (the process's peak so far:
-//     run one benchmark per process for a clean figure). x0 at R = 64 is the CI smoke run;
-//     asm_out_x4 is 3.57 M triangles.
+//     run one benchmark per process for a clean figure), interface_triangles. x0 at R = 64 is
+//     the CI smoke run; asm_out_x4 is 3.57 M triangles (exact also at R = 4096).
 //   exact_fidelity/<skin>/<pair>/<R>   the Hausdorff distance between the union of the skins and
 //     the model surface (sampled at vertices and triangle centroids, both ways, exact
 //     point-triangle distances), relative to the model's diagonal; R "auto" = the default.
@@ -156,7 +156,7 @@ void endToEnd(benchmark::State& state, const std::string& name, int levels, int 
   output.timings = false;
   const fs::path out = fs::temp_directory_path() / "polyfab_bench_exact_out";
   std::map<std::string, double> stageMs;
-  double total = 0, triangles = 0;
+  double total = 0, triangles = 0, interface = 0;
   std::size_t pieces = 0, balls = 0;
   for (auto _ : state) {
     fs::remove_all(out);
@@ -171,16 +171,18 @@ void endToEnd(benchmark::State& state, const std::string& name, int levels, int 
     stageMs["write"] = std::chrono::duration<double, std::milli>(end - written).count();
     pieces = result.pieces.size();
     balls = 0;
-    triangles = 0;
+    triangles = interface = 0;
     for (const auto& p : result.pieces) {
       balls += p.check.isBall();
       triangles += double(p.triangles.size());
+      interface += double(std::count(p.tags.begin(), p.tags.end(), mapping::FaceTag::Interface));
     }
     state.SetIterationTime(total);
   }
   for (const auto& [stage, ms] : stageMs) state.counters[stage + "_ms"] = ms;
   state.counters["model_triangles"] = double(in.triangles);
   state.counters["output_triangles"] = triangles;
+  state.counters["interface_triangles"] = interface;
   state.counters["output_bytes"] = double(folderBytes(out));
   state.counters["pieces"] = double(pieces);
   state.counters["balls"] = double(balls);
@@ -336,9 +338,13 @@ void registerEndToEnd() {
     std::string name;
     int levels, r;
   };
-  const Case cases[] = {{"asm_out", 0, 64}, {"asm_out", 4, 256}, {"asm_out", 4, 1024}};
+  // R = 4096 in exact mode only (the scaling target; lattice pieces there would be
+  // some 75 M triangles).
+  const Case cases[] = {
+      {"asm_out", 0, 64}, {"asm_out", 4, 256}, {"asm_out", 4, 1024}, {"asm_out", 4, 4096}};
   for (const Case& c : cases)
     for (auto skin : {mapping::SkinMode::Exact, mapping::SkinMode::Lattice}) {
+      if (c.r > 1024 && skin == mapping::SkinMode::Lattice) continue;
       const std::string id = std::string("exact_e2e/") + mapping::toString(skin) + "/" + c.name +
                              "_x" + std::to_string(c.levels) + "/" + std::to_string(c.r);
       benchmark::RegisterBenchmark(

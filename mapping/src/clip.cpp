@@ -381,6 +381,26 @@ void PlaneClipper::clipPolygon(Polygon poly, const Support& inside, ClipFragment
 
 void PlaneClipper::clipTriangle(int element, const std::array<int, 3>& t,
                                 std::vector<ClipFragment>& out) {
+  // Most triangles have no plane within reach on any axis (the test clipPolygon() starts
+  // with): they are their own fragment, in the slab clipPolygon() would give them.
+  ClipFragment whole;
+  whole.element = element;
+  bool reached = false;
+  for (int axis = 0; axis < 3 && !reached; ++axis) {
+    const std::vector<double>& planes = mPlanes[axis];
+    double lo = mVertices[t[0]].point[axis], hi = lo;
+    for (int v : t)
+      lo = std::min(lo, mVertices[v].point[axis]), hi = std::max(hi, mVertices[v].point[axis]);
+    const double slack = kNearPlane * (1 + std::max(std::abs(lo), std::abs(hi)));
+    const int j = int(std::upper_bound(planes.begin(), planes.end(), lo - slack) - planes.begin());
+    reached = j < int(planes.size()) && planes[j] < hi + slack;
+    whole.slab[axis] = j;
+  }
+  if (!reached) {
+    whole.polygon = {t[0], t[1], t[2]};
+    out.push_back(std::move(whole));
+    return;
+  }
   Polygon poly;
   poly.v = std::vector<int>{t[0], t[1], t[2]};
   for (int k = 0; k < 3; ++k) {
