@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -30,15 +31,39 @@ std::string elementString(const std::vector<int>& e) {
 }
 
 // Elements of a mesh as vertex lists: surface faces, tets or hexes.
-std::vector<std::vector<int>> elementsOf(const io::Mesh& m) {
-  std::vector<std::vector<int>> out;
+// Surface faces are returned as they are (no copy of millions of small vectors); tets and
+// hexes are copied into @a storage.
+const std::vector<std::vector<int>>& elementsOf(const io::Mesh& m,
+                                                std::vector<std::vector<int>>& storage) {
   if (!m.tets.empty())
-    for (const auto& t : m.tets) out.emplace_back(t.begin(), t.end());
+    for (const auto& t : m.tets) storage.emplace_back(t.begin(), t.end());
   else if (!m.hexes.empty())
-    for (const auto& h : m.hexes) out.emplace_back(h.begin(), h.end());
+    for (const auto& h : m.hexes) storage.emplace_back(h.begin(), h.end());
   else
-    out = m.faces;
-  return out;
+    return m.faces;
+  return storage;
+}
+
+// Same vertices (as sets)? Small elements on the stack.
+bool sameVertexSet(const std::vector<int>& a, const std::vector<int>& b) {
+  if (a.size() != b.size()) return false;
+  if (a.size() > 8) {
+    std::vector<int> x = a, y = b;
+    std::sort(x.begin(), x.end());
+    std::sort(y.begin(), y.end());
+    return x == y;
+  }
+  std::array<int, 8> x, y;
+  const std::size_t n = a.size();
+  auto insertionSort = [n](std::array<int, 8>& v) {
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t k = i; k > 0 && v[k - 1] > v[k]; --k) std::swap(v[k - 1], v[k]);
+  };
+  std::copy(a.begin(), a.end(), x.begin());
+  std::copy(b.begin(), b.end(), y.begin());
+  insertionSort(x);
+  insertionSort(y);
+  return std::equal(x.begin(), x.begin() + std::ptrdiff_t(n), y.begin());
 }
 
 void checkIndicesAndPoints(const io::Mesh& m, const std::string& name) {
@@ -276,7 +301,9 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
                      "give a surface pair or a volume pair of the same element type");
   if (model.points.empty()) throw InputError(polycubeName, 0, "the mesh has no vertices");
 
-  const auto me = elementsOf(model), pe = elementsOf(polycube);
+  std::vector<std::vector<int>> modelStorage, polycubeStorage;
+  const auto& me = elementsOf(model, modelStorage);
+  const auto& pe = elementsOf(polycube, polycubeStorage);
   const char* what = model.isVolume() ? "elements" : "faces";
   if (me.size() != pe.size())
     throw InputError("", 0,
@@ -291,8 +318,7 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
     return e;
   };
   bool sameOrder = true;
-  for (std::size_t i = 0; i < pe.size() && sameOrder; ++i)
-    sameOrder = sorted(me[i]) == sorted(pe[i]);
+  for (std::size_t i = 0; i < pe.size() && sameOrder; ++i) sameOrder = sameVertexSet(me[i], pe[i]);
   if (!sameOrder) {
     std::map<std::vector<int>, int> modelSet;
     for (const auto& e : me) modelSet[sorted(e)]++;
