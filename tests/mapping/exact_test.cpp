@@ -264,6 +264,23 @@ TEST(Exact, SkinModesByName) {
   EXPECT_EQ(mapping::MappingOptions().skin, mapping::SkinMode::Auto);
 }
 
+// Surface interfaces: quadSize scales the spacing near the skin (in cut-curve segments), so a
+// larger one gives fewer interface points; the pieces close either way.
+TEST(Exact, QuadSizeCoarsensSurfaceInterfaces) {
+  const ExactRun r = run(perturbedExample("random:7", false, 5), sweep::CutMode::Paper, 1);
+  mapping::ExactOptions coarse;
+  coarse.quadSize = 4;
+  ExactRun c = r;
+  c.pieces = mapping::mapExact(c.pair, c.polycube, c.lattice, c.decomposition, {}, coarse);
+  EXPECT_GT(r.pieces.exact.steinerPoints, 0u);
+  EXPECT_LT(c.pieces.exact.steinerPoints, r.pieces.exact.steinerPoints);
+  std::size_t fine = 0, few = 0;
+  for (const auto& p : r.pieces.pieces) fine += p.interfaceFaces;
+  for (const auto& p : c.pieces.pieces) few += p.interfaceFaces;
+  EXPECT_LT(few, fine);
+  expectExact(c);
+}
+
 TEST(Exact, MapSkinDispatches) {
   const ExactRun r = run(perturbedExample("l", true, 1), sweep::CutMode::Paper, 1);
   mapping::MappingOptions o;
