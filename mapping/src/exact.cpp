@@ -2,10 +2,10 @@
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/exact.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cstdlib>
 #include <set>
 
 #include "clip.h"
@@ -196,9 +196,10 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   for (std::size_t t = 0; t < polycube.triangles.size(); ++t)
     clipper.clipTriangle(int(t), polycube.triangles[t], frags);
   std::vector<int> skinPieces(frags.size());
-  for (std::size_t f = 0; f < frags.size(); ++f)
+  tbb::parallel_for(std::size_t(0), frags.size(), [&](std::size_t f) {
     skinPieces[f] =
         skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
+  });
   const detail::OrphanCounts orphans = detail::labelOrphans(
       frags, clipper.vertices(), planes,
       [&](const ClipFragment& f) {

@@ -158,20 +158,27 @@ INSTANTIATE_TEST_SUITE_P(Examples, ExactExamples,
                                                               "random:7"),
                                             ::testing::Bool()));
 
+// Volume pairs and surface pairs (whose interface planes are triangulated in parallel).
 TEST(Exact, SameBytesForAnyThreadCount) {
   const auto ex = polyfab::examples::makeExample("random:7", {2});
-  const auto pair = vdb::makePair(ex.modelVolume, ex.polycubeVolume);
-  ExactRun many = run(pair, sweep::CutMode::Paper, 1);
-  Pieces one;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = mapping::mapExact(many.pair, many.polycube, many.lattice, many.decomposition);
+  for (const auto& pair :
+       {vdb::makePair(ex.modelVolume, ex.polycubeVolume), perturbedExample("random:7", false, 5)}) {
+    SCOPED_TRACE(pair.isVolume() ? "volume" : "surface");
+    ExactRun many = run(pair, sweep::CutMode::Paper, 1);
+    Pieces one;
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+      one = mapping::mapExact(many.pair, many.polycube, many.lattice, many.decomposition);
+    }
+    ASSERT_EQ(one.points.size(), many.pieces.points.size());
+    for (std::size_t i = 0; i < one.points.size(); ++i)
+      ASSERT_EQ(one.points[i], many.pieces.points[i]);
+    for (std::size_t p = 0; p < one.pieces.size(); ++p)
+      EXPECT_EQ(one.pieces[p].triangles, many.pieces.pieces[p].triangles);
+    if (!pair.isVolume()) {
+      EXPECT_GT(many.pieces.exact.steinerPoints, 0u);
+    }
   }
-  ASSERT_EQ(one.points.size(), many.pieces.points.size());
-  for (std::size_t i = 0; i < one.points.size(); ++i)
-    ASSERT_EQ(one.points[i], many.pieces.points[i]);
-  for (std::size_t p = 0; p < one.pieces.size(); ++p)
-    EXPECT_EQ(one.pieces[p].triangles, many.pieces.pieces[p].triangles);
 }
 
 // The real pairs of ../shared/data: volume pairs must close; report the rest.
@@ -267,6 +274,23 @@ TEST(Exact, SkinModesByName) {
   EXPECT_STREQ(mapping::toString(mapping::SkinMode::Lattice), "lattice");
   EXPECT_THROW(mapping::skinModeFromString("quads"), polyfab::InputError);
   EXPECT_EQ(mapping::MappingOptions().skin, mapping::SkinMode::Auto);
+}
+
+// Surface interfaces: quadSize scales the spacing near the skin (in cut-curve segments), so a
+// larger one gives fewer interface points; the pieces close either way.
+TEST(Exact, QuadSizeCoarsensSurfaceInterfaces) {
+  const ExactRun r = run(perturbedExample("random:7", false, 5), sweep::CutMode::Paper, 1);
+  mapping::ExactOptions coarse;
+  coarse.quadSize = 4;
+  ExactRun c = r;
+  c.pieces = mapping::mapExact(c.pair, c.polycube, c.lattice, c.decomposition, {}, coarse);
+  EXPECT_GT(r.pieces.exact.steinerPoints, 0u);
+  EXPECT_LT(c.pieces.exact.steinerPoints, r.pieces.exact.steinerPoints);
+  std::size_t fine = 0, few = 0;
+  for (const auto& p : r.pieces.pieces) fine += p.interfaceFaces;
+  for (const auto& p : c.pieces.pieces) few += p.interfaceFaces;
+  EXPECT_LT(few, fine);
+  expectExact(c);
 }
 
 TEST(Exact, MapSkinDispatches) {

@@ -2,10 +2,13 @@
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/vdbcore/pair.h>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -28,15 +31,39 @@ std::string elementString(const std::vector<int>& e) {
 }
 
 // Elements of a mesh as vertex lists: surface faces, tets or hexes.
-std::vector<std::vector<int>> elementsOf(const io::Mesh& m) {
-  std::vector<std::vector<int>> out;
+// Surface faces are returned as they are (no copy of millions of small vectors); tets and
+// hexes are copied into @a storage.
+const std::vector<std::vector<int>>& elementsOf(const io::Mesh& m,
+                                                std::vector<std::vector<int>>& storage) {
   if (!m.tets.empty())
-    for (const auto& t : m.tets) out.emplace_back(t.begin(), t.end());
+    for (const auto& t : m.tets) storage.emplace_back(t.begin(), t.end());
   else if (!m.hexes.empty())
-    for (const auto& h : m.hexes) out.emplace_back(h.begin(), h.end());
+    for (const auto& h : m.hexes) storage.emplace_back(h.begin(), h.end());
   else
-    out = m.faces;
-  return out;
+    return m.faces;
+  return storage;
+}
+
+// Same vertices (as sets)? Small elements on the stack.
+bool sameVertexSet(const std::vector<int>& a, const std::vector<int>& b) {
+  if (a.size() != b.size()) return false;
+  if (a.size() > 8) {
+    std::vector<int> x = a, y = b;
+    std::sort(x.begin(), x.end());
+    std::sort(y.begin(), y.end());
+    return x == y;
+  }
+  std::array<int, 8> x, y;
+  const std::size_t n = a.size();
+  auto insertionSort = [n](std::array<int, 8>& v) {
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t k = i; k > 0 && v[k - 1] > v[k]; --k) std::swap(v[k - 1], v[k]);
+  };
+  std::copy(a.begin(), a.end(), x.begin());
+  std::copy(b.begin(), b.end(), y.begin());
+  insertionSort(x);
+  insertionSort(y);
+  return std::equal(x.begin(), x.begin() + std::ptrdiff_t(n), y.begin());
 }
 
 void checkIndicesAndPoints(const io::Mesh& m, const std::string& name) {
@@ -71,43 +98,64 @@ std::string vertexName(int v, const std::vector<int>& copies, std::size_t fileCo
   return std::to_string((i < fileCount ? v : copies[i - fileCount]) + 1);
 }
 
+// The first edge of one vertex's half-edges (2 x other vertex + (uses it as a < b)) that is not
+// used once each way: {other vertex, forward uses, backward uses}, or {-1, 0, 0}. Sorts them.
+std::array<int, 3> firstBadEdge(std::int64_t* first, std::int64_t* last) {
+  std::sort(first, last);
+  for (std::int64_t* it = first; it != last;) {
+    int uses[2] = {0, 0};
+    std::int64_t* end = it;
+    for (; end != last && *end / 2 == *it / 2; ++end) ++uses[*end % 2];
+    if (uses[1] != 1 || uses[0] != 1) return {int(*it / 2), uses[1], uses[0]};
+    it = end;
+  }
+  return {-1, 0, 0};
+}
+
 // Closed, manifold, consistently oriented? Throws InputError naming the first bad edge.
 void checkClosedManifold(const std::vector<std::array<int, 3>>& tris, const std::string& name,
                          const std::vector<int>& copies = {}, std::size_t fileCount = SIZE_MAX) {
   const auto edgeName = [&](int a, int b) {
     return vertexName(a, copies, fileCount) + "-" + vertexName(b, copies, fileCount);
   };
-  // Directed uses of each undirected edge, sorted by edge (then direction): the first bad
-  // edge of the scan is the smallest one, for any thread count.
-  std::vector<std::uint64_t> uses;  // lo << 33 | hi << 1 | (runs lo -> hi)
-  uses.reserve(3 * tris.size());
+  // Half-edges bucketed by their smaller vertex (counting sort), as 2 x larger + (a < b):
+  // each bucket sorted and scanned in vertex order, so the first bad edge is the smallest.
+  int n = 0;
+  for (const auto& t : tris) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
+  std::vector<std::size_t> start(std::size_t(n) + 1, 0);
   for (const auto& t : tris)
-    for (int i = 0; i < 3; ++i) {
-      const int a = t[i], b = t[(i + 1) % 3];
-      if (a == b) continue;
-      uses.push_back(std::uint64_t(std::uint32_t(std::min(a, b))) << 33 |
-                     std::uint64_t(std::uint32_t(std::max(a, b))) << 1 | std::uint64_t(a < b));
-    }
-  tbb::parallel_sort(uses.begin(), uses.end());
-  std::string problem;
-  for (std::size_t i = 0; i < uses.size() && problem.empty();) {
-    std::size_t j = i;
-    int forward = 0;
-    while (j < uses.size() && uses[j] >> 1 == uses[i] >> 1) forward += int(uses[j++] & 1);
-    const int total = int(j - i);
-    const int a = int(uses[i] >> 33), b = int((uses[i] >> 1) & 0xffffffffu);
-    if (total == 1)
-      problem = "is open: edge " + edgeName(a, b) + " has only one face";
-    else if (total > 2)
-      problem =
-          "is non-manifold: edge " + edgeName(a, b) + " has " + std::to_string(total) + " faces";
-    else if (forward != 1)
-      problem = "is inconsistently oriented at edge " + edgeName(a, b);
-    i = j;
+    for (int i = 0; i < 3; ++i)
+      if (t[i] != t[(i + 1) % 3]) ++start[std::size_t(std::min(t[i], t[(i + 1) % 3])) + 1];
+  for (std::size_t v = 0; v < std::size_t(n); ++v) start[v + 1] += start[v];
+  std::vector<std::int64_t> half(start.back());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& t : tris)
+      for (int i = 0; i < 3; ++i) {
+        const int a = t[i], b = t[(i + 1) % 3];
+        if (a != b)
+          half[fill[std::size_t(std::min(a, b))]++] = 2 * std::int64_t(std::max(a, b)) + (a < b);
+      }
   }
-  if (!problem.empty())
+  // Per vertex: its first bad edge's larger vertex and face uses (forward, backward); -1: none.
+  std::vector<std::array<int, 3>> bad(std::size_t(n), {-1, 0, 0});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, std::size_t(n), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t v = range.begin(); v < range.end(); ++v)
+                        bad[v] = firstBadEdge(half.data() + start[v], half.data() + start[v + 1]);
+                    });
+  for (std::size_t v = 0; v < bad.size(); ++v) {
+    const auto [b, forward, backward] = bad[v];
+    if (b < 0) continue;
+    const int total = forward + backward;
+    const std::string edge = edgeName(int(v), b);
+    const std::string problem =
+        total == 1  ? "is open: edge " + edge + " has only one face"
+        : total > 2 ? "is non-manifold: edge " + edge + " has " + std::to_string(total) + " faces"
+                    : "is inconsistently oriented at edge " + edge;
     throw InputError(name, 0, "the polycube surface " + problem,
                      "the polycube must be a closed, oriented 2-manifold; repair the mesh");
+  }
 }
 
 void surfaceTopology(const std::vector<std::array<int, 3>>& tris, std::size_t nPoints,
@@ -253,7 +301,9 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
                      "give a surface pair or a volume pair of the same element type");
   if (model.points.empty()) throw InputError(polycubeName, 0, "the mesh has no vertices");
 
-  const auto me = elementsOf(model), pe = elementsOf(polycube);
+  std::vector<std::vector<int>> modelStorage, polycubeStorage;
+  const auto& me = elementsOf(model, modelStorage);
+  const auto& pe = elementsOf(polycube, polycubeStorage);
   const char* what = model.isVolume() ? "elements" : "faces";
   if (me.size() != pe.size())
     throw InputError("", 0,
@@ -268,8 +318,7 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
     return e;
   };
   bool sameOrder = true;
-  for (std::size_t i = 0; i < pe.size() && sameOrder; ++i)
-    sameOrder = sorted(me[i]) == sorted(pe[i]);
+  for (std::size_t i = 0; i < pe.size() && sameOrder; ++i) sameOrder = sameVertexSet(me[i], pe[i]);
   if (!sameOrder) {
     std::map<std::vector<int>, int> modelSet;
     for (const auto& e : me) modelSet[sorted(e)]++;
