@@ -28,15 +28,26 @@ namespace {
 // x + y and x - y (they cannot be hull vertices), so that only few points are sorted.
 void dropInterior(std::vector<Eigen::Vector2d>& p) {
   if (p.size() < 16) return;
-  const auto key = [](const Eigen::Vector2d& q, int k) {
-    return k == 0 ? q.x() : k == 1 ? q.y() : k == 2 ? q.x() + q.y() : q.x() - q.y();
+  // Min and max per key, first on ties.
+  const auto keys = [](const Eigen::Vector2d& q) {
+    return std::array<double, 4>{q.x(), q.y(), q.x() + q.y(), q.x() - q.y()};
   };
-  std::array<std::size_t, 8> e{};  // min and max per key
-  for (std::size_t i = 1; i < p.size(); ++i)
+  std::array<std::size_t, 8> e{};
+  std::array<double, 8> best{};
+  for (int k = 0; k < 4; ++k) best[2 * k] = best[2 * k + 1] = keys(p[0])[k];
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const std::array<double, 4> key = keys(p[i]);
     for (int k = 0; k < 4; ++k) {
-      if (key(p[i], k) < key(p[e[2 * k]], k)) e[2 * k] = i;
-      if (key(p[i], k) > key(p[e[2 * k + 1]], k)) e[2 * k + 1] = i;
+      if (key[k] < best[2 * k]) {
+        best[2 * k] = key[k];
+        e[2 * k] = i;
+      }
+      if (key[k] > best[2 * k + 1]) {
+        best[2 * k + 1] = key[k];
+        e[2 * k + 1] = i;
+      }
     }
+  }
   // Counter-clockwise order: min y, max x-y, max x, max x+y, max y, min x-y, min x, min x+y.
   const std::size_t order[8] = {e[2], e[7], e[1], e[5], e[3], e[6], e[0], e[4]};
   std::vector<Eigen::Vector2d> poly;
@@ -44,11 +55,20 @@ void dropInterior(std::vector<Eigen::Vector2d>& p) {
     if (poly.empty() || poly.back() != p[i]) poly.push_back(p[i]);
   while (poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
   if (poly.size() < 3) return;
+  // Each edge from a to b: a, and b - a.
+  struct Edge {
+    Eigen::Vector2d a, d;
+  };
+  std::array<Edge, 8> edges;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& b = poly[i + 1 < n ? i + 1 : 0];
+    edges[i] = {poly[i], Eigen::Vector2d(b.x() - poly[i].x(), b.y() - poly[i].y())};
+  }
   const auto inside = [&](const Eigen::Vector2d& q) {
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      const Eigen::Vector2d& a = poly[i];
-      const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
-      if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) <= 0) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Edge& g = edges[i];
+      if (g.d.x() * (q.y() - g.a.y()) - g.d.y() * (q.x() - g.a.x()) <= 0) return false;
     }
     return true;
   };
@@ -227,7 +247,8 @@ BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matr
   }
   // Every candidate depends only on the hull's vertices: drop the points surely inside it (many,
   // for a union of pieces: their shared faces).
-  const std::vector<Eigen::Vector3d> points = all.size() > 64 ? detail::hullCandidates(all) : all;
+  const std::vector<Eigen::Vector3d> points =
+      all.size() > 64 && !options.hullFiltered ? detail::hullCandidates(all) : all;
   const int samples = std::max(options.angleSamples, 1);
   search.offer(boxInFrame(points, frame));
   for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, frame, k, samples, search);

@@ -1,7 +1,10 @@
+#include <polyfab/fabrication/fit.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 #include "hull_points.h"
 
@@ -29,8 +32,8 @@ std::vector<Plane> supportingPlanes(const std::vector<Eigen::Vector3d>& corners,
         n /= length;
         const double d = n.dot(corners[i]);
         bool above = false, below = false;
-        for (const auto& c : corners) {
-          const double s = n.dot(c) - d;
+        for (std::size_t c = 0; c < m && !(above && below); ++c) {
+          const double s = n.dot(corners[c]) - d;
           above = above || s > eps;
           below = below || s < -eps;
         }
@@ -48,39 +51,134 @@ std::vector<Plane> supportingPlanes(const std::vector<Eigen::Vector3d>& corners,
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> hullCandidates(const std::vector<Eigen::Vector3d>& points) {
-  if (points.size() < 32) return points;
-  // One pass: the lowest and highest point along each of the 7 directions (first on ties).
-  const std::array<Eigen::Vector3d, 7> directions = {
-      Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),  Eigen::Vector3d(0, 0, 1),
-      Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 1, -1), Eigen::Vector3d(1, -1, 1),
-      Eigen::Vector3d(-1, 1, 1)};
-  std::array<double, 7> lowest, highest;
-  std::array<std::size_t, 7> low{}, high{};
-  for (int j = 0; j < 7; ++j) lowest[j] = highest[j] = points[0].dot(directions[j]);
-  for (std::size_t i = 1; i < points.size(); ++i)
-    for (int j = 0; j < 7; ++j) {
-      const double key = points[i].dot(directions[j]);
-      if (key < lowest[j]) {
-        lowest[j] = key;
-        low[j] = i;
+namespace {
+
+const std::array<Eigen::Vector3d, 7> kDirections = {
+    Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),  Eigen::Vector3d(0, 0, 1),
+    Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 1, -1), Eigen::Vector3d(1, -1, 1),
+    Eigen::Vector3d(-1, 1, 1)};
+
+// The parts' extremes merged as one pass over their concatenation would find them (first on
+// ties: a later part replaces an extreme only when strictly beyond it), and the corners, the
+// extreme points in concatenation order.
+struct Merged {
+  HullExtremes extremes;
+  std::vector<Eigen::Vector3d> corners;
+};
+
+Merged mergeExtremes(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                     const std::vector<const HullExtremes*>& extremes) {
+  Merged m;
+  HullExtremes& e = m.extremes;
+  std::array<const Eigen::Vector3d*, 14> at{};  // the point of each extreme
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const HullExtremes& x = *extremes[k];
+    const std::vector<Eigen::Vector3d>& points = *parts[k];
+    for (int j = 0; j < 7 && x.size > 0; ++j) {
+      if (e.size == 0 || x.lowest[j] < e.lowest[j]) {
+        e.lowest[j] = x.lowest[j];
+        e.low[j] = offset + x.low[j];
+        at[j] = &points[x.low[j]];
       }
-      if (key > highest[j]) {
-        highest[j] = key;
-        high[j] = i;
+      if (e.size == 0 || x.highest[j] > e.highest[j]) {
+        e.highest[j] = x.highest[j];
+        e.high[j] = offset + x.high[j];
+        at[7 + j] = &points[x.high[j]];
       }
     }
-  std::vector<std::size_t> extreme(low.begin(), low.end());
-  extreme.insert(extreme.end(), high.begin(), high.end());
+    e.size += x.size;
+    offset += points.size();
+  }
+  std::vector<std::pair<std::size_t, const Eigen::Vector3d*>> extreme;
+  for (int j = 0; j < 7 && e.size > 0; ++j) {
+    extreme.emplace_back(e.low[j], at[j]);
+    extreme.emplace_back(e.high[j], at[7 + j]);
+  }
   std::sort(extreme.begin(), extreme.end());
   extreme.erase(std::unique(extreme.begin(), extreme.end()), extreme.end());
-  const double extent =
-      std::max({highest[0] - lowest[0], highest[1] - lowest[1], highest[2] - lowest[2]});
+  for (const auto& [index, point] : extreme) m.corners.push_back(*point);
+  return m;
+}
+
+// The plane tests "normal . p < offset - eps" that a box of points passes whatever its points:
+// those whose bound over the box is below the offset by a margin far above the rounding of a dot
+// product of points within @a scale of the origin.
+class PlaneBounds {
+ public:
+  PlaneBounds(const std::vector<Plane>& planes, double eps, double scale) {
+    for (const Plane& h : planes) mPlanes.push_back({h.normal, h.offset - eps - 1e-12 * scale});
+  }
+  // The planes of @a among that the box [lo, hi] may cross, in order.
+  void crossing(const std::vector<int>& among, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                std::vector<int>& out) const {
+    out.clear();
+    for (int i : among) {
+      const Plane& h = mPlanes[std::size_t(i)];
+      double bound = 0;
+      for (int a = 0; a < 3; ++a) bound += std::max(h.normal[a] * lo[a], h.normal[a] * hi[a]);
+      if (!(bound < h.offset)) out.push_back(i);
+    }
+  }
+
+ private:
+  std::vector<Plane> mPlanes;
+};
+
+}  // namespace
+
+HullExtremes hullExtremes(const std::vector<Eigen::Vector3d>& points) {
+  HullExtremes e;
+  e.size = points.size();
+  if (points.empty()) return e;
+  for (int j = 0; j < 7; ++j) e.lowest[j] = e.highest[j] = points[0].dot(kDirections[j]);
+  for (std::size_t i = 1; i < points.size(); ++i)
+    for (int j = 0; j < 7; ++j) {
+      const double key = points[i].dot(kDirections[j]);
+      if (key < e.lowest[j]) {
+        e.lowest[j] = key;
+        e.low[j] = i;
+      }
+      if (key > e.highest[j]) {
+        e.highest[j] = key;
+        e.high[j] = i;
+      }
+    }
+  for (std::size_t i = 0; i < points.size(); i += HullExtremes::kChunk) {
+    Eigen::Vector3d lo = points[i], hi = points[i];
+    for (std::size_t k = i + 1; k < std::min(points.size(), i + HullExtremes::kChunk); ++k) {
+      lo = lo.cwiseMin(points[k]);
+      hi = hi.cwiseMax(points[k]);
+    }
+    e.chunkLo.push_back(lo);
+    e.chunkHi.push_back(hi);
+  }
+  return e;
+}
+
+std::vector<Eigen::Vector3d> hullCandidates(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 32) return points;
+  const HullExtremes e = hullExtremes(points);
+  return hullCandidates({&points}, {&e});
+}
+
+std::vector<Eigen::Vector3d> hullCandidates(
+    const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+    const std::vector<const HullExtremes*>& extremes, bool shortcuts) {
+  const auto concatenation = [&] {
+    std::vector<Eigen::Vector3d> all;
+    for (const auto* p : parts) all.insert(all.end(), p->begin(), p->end());
+    return all;
+  };
+  const Merged merged = mergeExtremes(parts, extremes);
+  const HullExtremes& e = merged.extremes;
+  if (e.size < 32) return concatenation();
+  const double extent = std::max(
+      {e.highest[0] - e.lowest[0], e.highest[1] - e.lowest[1], e.highest[2] - e.lowest[2]});
   const double eps = 1e-9 * extent;
-  std::vector<Eigen::Vector3d> corners;
-  for (std::size_t i : extreme) corners.push_back(points[i]);
+  const std::vector<Eigen::Vector3d>& corners = merged.corners;
   const std::vector<Plane> planes = supportingPlanes(corners, eps, extent);
-  if (planes.size() < 4) return points;
+  if (planes.size() < 4) return concatenation();
   // A ball inside every plane by the margin: the points in it go without the plane tests.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& c : corners) centre += c;
@@ -88,15 +186,94 @@ std::vector<Eigen::Vector3d> hullCandidates(const std::vector<Eigen::Vector3d>& 
   double radius = INFINITY;
   for (const auto& h : planes) radius = std::min(radius, h.offset - eps - h.normal.dot(centre));
   const double inner = radius > 0 ? radius * radius * (1 - 1e-9) : -1;
+  // The planes that a part's box, then a run's box, may cross: the others every point passes.
+  double scale = 0;
+  for (int a = 0; a < 3; ++a)
+    scale = std::max({scale, std::abs(e.lowest[a]), std::abs(e.highest[a])});
+  const PlaneBounds bounds(planes, eps, scale);
+  std::vector<int> all(planes.size()), inPart, inRun;
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<Plane> tests;  // of a run: normals, and offsets less eps
   std::vector<Eigen::Vector3d> out;
-  for (const auto& p : points) {
-    if ((p - centre).squaredNorm() < inner) continue;
-    const bool inside = std::all_of(planes.begin(), planes.end(), [&](const Plane& h) {
-      return h.normal.dot(p) < h.offset - eps;
-    });
-    if (!inside) out.push_back(p);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const HullExtremes& x = *extremes[k];
+    const std::vector<Eigen::Vector3d>& points = *parts[k];
+    if (points.empty()) continue;
+    inPart = all;
+    if (shortcuts)
+      bounds.crossing(all, Eigen::Vector3d(x.lowest[0], x.lowest[1], x.lowest[2]),
+                      Eigen::Vector3d(x.highest[0], x.highest[1], x.highest[2]), inPart);
+    for (std::size_t c = 0; c < x.chunkLo.size() && !inPart.empty(); ++c) {
+      inRun = inPart;
+      if (shortcuts) bounds.crossing(inPart, x.chunkLo[c], x.chunkHi[c], inRun);
+      if (inRun.empty()) continue;  // every point of the run is inside every plane
+      tests.clear();
+      for (int i : inRun)
+        tests.push_back({planes[std::size_t(i)].normal, planes[std::size_t(i)].offset - eps});
+      const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
+      for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) {
+        const Eigen::Vector3d& p = points[i];
+        if ((p - centre).squaredNorm() < inner) continue;
+        std::size_t h = 0;
+        while (h < tests.size() && tests[h].normal.dot(p) < tests[h].offset) ++h;
+        if (h < tests.size()) out.push_back(p);  // outside a plane
+      }
+    }
   }
   return out;
+}
+
+OrientedBox boxInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                       const std::vector<const HullExtremes*>& extremes,
+                       const Eigen::Matrix3d& axes) {
+  OrientedBox box;
+  box.axes = axes;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  const auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = axes.transpose() * p;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  };
+  // Seed the box with the parts' extreme points, so that most runs fall inside it.
+  double scale = 0;
+  bool any = false;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const HullExtremes& x = *extremes[k];
+    if (x.size == 0) continue;
+    any = true;
+    for (int j = 0; j < 7; ++j) {
+      add((*parts[k])[x.low[j]]);
+      add((*parts[k])[x.high[j]]);
+    }
+    for (int a = 0; a < 3; ++a)
+      scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
+  }
+  if (!any) return box;
+  // A run whose box maps strictly inside [lo, hi], by a margin far above the rounding of the
+  // projection, cannot move it.
+  const double margin = 1e-12 * scale;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const HullExtremes& x = *extremes[k];
+    const std::vector<Eigen::Vector3d>& points = *parts[k];
+    for (std::size_t c = 0; c < x.chunkLo.size(); ++c) {
+      bool inside = true;
+      for (int i = 0; i < 3 && inside; ++i) {
+        double low = 0, high = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double u = axes(a, i) * x.chunkLo[c][a], v = axes(a, i) * x.chunkHi[c][a];
+          low += std::min(u, v);
+          high += std::max(u, v);
+        }
+        inside = low - margin > lo[i] && high + margin < hi[i];
+      }
+      if (inside) continue;
+      const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
+      for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) add(points[i]);
+    }
+  }
+  box.lo = lo;
+  box.hi = hi;
+  return box;
 }
 
 }  // namespace polyfab::fabrication::detail

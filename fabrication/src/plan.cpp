@@ -81,6 +81,7 @@ void checkOptions(const PlanOptions& o) {
 struct Nodes {
   std::vector<PieceSoup> soups;
   std::vector<std::vector<Eigen::Vector3d>> hulls;
+  std::vector<detail::HullExtremes> extremes;  ///< of each hull, for the filter of unions
   std::vector<FrameMoments> moments;
   MergeGraph graph;
 };
@@ -90,6 +91,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
   const std::size_t count = pieces.pieces.size();
   n.soups.resize(count);
   n.hulls.resize(count);
+  n.extremes.resize(count);
   n.moments.resize(count);
   n.graph.volume.resize(count);
   std::vector<std::map<int, double>> areas(count);  // per piece: higher neighbour -> area
@@ -105,6 +107,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
     for (std::size_t k = 0; k < soup.points.size(); ++k)
       n.moments[i].add(soup.latticePoints[k], soup.points[k]);
     n.hulls[i] = detail::hullCandidates(soup.points);
+    n.extremes[i] = detail::hullExtremes(n.hulls[i]);
     n.soups[i] = std::move(soup);
   });
   for (std::size_t i = 0; i < count; ++i)
@@ -152,35 +155,36 @@ class Judge {
       auto it = mMemo.find(members);
       if (it != mMemo.end()) return it->second;
     }
-    std::vector<Eigen::Vector3d> points;
     FrameMoments moments;
     double volume = 0;
+    Parts parts;
     for (int m : members) {
-      points.insert(points.end(), mNodes.hulls[m].begin(), mNodes.hulls[m].end());
       moments += mNodes.moments[m];
       volume += mNodes.graph.volume[m];
+      parts.points.push_back(&mNodes.hulls[m]);
+      parts.extremes.push_back(&mNodes.extremes[m]);
     }
     Verdict v;
     v.frame = moments.frame();
-    const OrientedBox framed = boxInFrame(points, v.frame);
+    const OrientedBox framed = detail::boxInFrame(parts.points, parts.extremes, v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
+    v.search.smallest = v.search.fitting = framed;
+    v.volume = framed.volume();
     std::array<int, 3> permutation;
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
-      v.search.smallest = v.search.fitting = framed;
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
-      v.volume = framed.volume();
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
       BoxSearchOptions first = mOptions.boxes;
       first.firstFit = true;  // a fit test: about the lattice frame's axes, 3 degree steps
       first.aboutPrincipalAxes = false;
       first.angleSamples = std::min(first.angleSamples, 30);
+      bool filtered = false;
+      const std::vector<Eigen::Vector3d> points = candidates(parts, filtered);
+      first.hullFiltered = filtered;
       v.search = searchBoxes(points, v.frame, mUsable, first);
       v.fits = v.search.fits;
-      v.volume = v.search.fitting.volume();
-    } else {
-      v.search.smallest = v.search.fitting = boxInFrame(points, v.frame);
       v.volume = v.search.fitting.volume();
     }
     v.box = isLatticeBox(members);
@@ -191,6 +195,36 @@ class Judge {
   }
 
  private:
+  // The members' hull points and their summaries, in member order.
+  struct Parts {
+    std::vector<const std::vector<Eigen::Vector3d>*> points;
+    std::vector<const detail::HullExtremes*> extremes;
+  };
+
+  // The members' hull points as the fit search would filter them (searchBoxes() on more than
+  // 64), without concatenating them first: the same points in the same order. Every box and
+  // extent of these equals that of all the members' points (the points dropped are inside the
+  // others' hull by a margin far above rounding), unless the points lie so far from the origin,
+  // relative to their extent, that the rounding of their coordinates nears that margin.
+  std::vector<Eigen::Vector3d> candidates(const Parts& parts, bool& filtered) const {
+    std::size_t size = 0;
+    Eigen::Array3d lo = Eigen::Array3d::Constant(INFINITY), hi = -lo;
+    for (const detail::HullExtremes* e : parts.extremes) {
+      size += e->size;
+      for (int a = 0; a < 3 && e->size > 0; ++a) {
+        lo[a] = std::min(lo[a], e->lowest[a]);
+        hi[a] = std::max(hi[a], e->highest[a]);
+      }
+    }
+    const double far = std::max(lo.abs().maxCoeff(), hi.abs().maxCoeff());
+    filtered = size > 64 && far < 1e5 * (hi - lo).maxCoeff();
+    if (filtered) return detail::hullCandidates(parts.points, parts.extremes);
+    std::vector<Eigen::Vector3d> all;
+    all.reserve(size);
+    for (const auto* p : parts.points) all.insert(all.end(), p->begin(), p->end());
+    return all;
+  }
+
   std::vector<int> cuboidsOf(const std::vector<int>& members) const {
     std::vector<int> out;
     for (int m : members)

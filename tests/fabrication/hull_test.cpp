@@ -1,8 +1,12 @@
 // The hull filter of the fit searches against its brute-force twin: CGAL's exact extreme points.
+// Its version for unions of parts (the plan's clusters of pieces) against the filter of their
+// concatenation, and its shortcuts against the plain test of every point.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
+#include <polyfab/fabrication/fit.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <random>
 
@@ -70,6 +74,97 @@ TEST(HullCandidates, DegenerateSets) {
   EXPECT_LT(kept, grid.size());  // the inner lattice points go
   EXPECT_EQ(polyfab::fabrication::detail::hullCandidates(flat).size(), flat.size());
   EXPECT_EQ(polyfab::fabrication::detail::hullCandidates(line).size(), line.size());
+}
+
+// Pieces of a model as the plan sees them: the surfaces of a row of boxes (grid points: coplanar
+// faces, tied extremes, shared faces between neighbours) and of blobs (every point on the hull),
+// turned (or not) and moved by @a seed, each piece one part; some parts empty or shorter than a
+// run.
+std::vector<std::vector<Vector3d>> pieceParts(unsigned seed, double offset) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  // Half the time axis-aligned: faces of coplanar points, ties along the frame's axes.
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(seed % 2 ? 0.0 : 0.3 * u(rng), Vector3d(u(rng), u(rng), 1).normalized())
+          .toRotationMatrix();
+  std::vector<std::vector<Vector3d>> parts;
+  const int boxes = 3 + int(rng() % 6);
+  for (int b = 0; b < boxes; ++b) {
+    std::vector<Vector3d> part;
+    const int n = 1 + int(rng() % 6);
+    for (int x = 0; x <= n; ++x)
+      for (int y = 0; y <= n; ++y)
+        for (int z = 0; z <= n; ++z)
+          if (x == 0 || y == 0 || z == 0 || x == n || y == n || z == n)
+            part.push_back(turn * Vector3d(b * 10 + 10.0 * x / n, 7.0 * y / n, 4.0 * z / n) +
+                           Vector3d::Constant(offset));
+    parts.push_back(std::move(part));
+    if (rng() % 4 == 0) parts.emplace_back();  // an empty part
+  }
+  for (int b = 0; b < 3; ++b) {
+    std::vector<Vector3d> part;
+    const int n = int(rng() % 300);
+    const Vector3d centre(30 * b, 10 * u(rng), 6);
+    for (int i = 0; i < n; ++i)
+      part.push_back(turn * (centre + 4 * Vector3d(u(rng), u(rng), u(rng)).normalized()) +
+                     Vector3d::Constant(offset));
+    parts.push_back(std::move(part));
+  }
+  // A drum: flat caps of random points (coplanar, and a near-identity frame's extremes on them
+  // are no extremes along the 14 directions).
+  std::vector<Vector3d> drum;
+  for (int i = 0; i < 400; ++i) {
+    const double a = 3.14159 * u(rng), r = 3 * std::sqrt(0.5 * (u(rng) + 1));
+    const double x = i % 3 == 0 ? -8.0 : i % 3 == 1 ? -2.0 : -8.0 + 3 * (u(rng) + 1);
+    drum.push_back(turn * Vector3d(x, r * std::cos(a), 4 + r * std::sin(a)) +
+                   Vector3d::Constant(offset));
+  }
+  parts.push_back(std::move(drum));
+  std::shuffle(parts.begin(), parts.end(), rng);
+  return parts;
+}
+
+TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
+  using namespace polyfab::fabrication;
+  std::size_t skipped = 0, total = 0;
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    const auto parts = pieceParts(seed, seed % 3 == 0 ? 1e4 : -20.0 * seed);
+    std::vector<Vector3d> all;
+    std::vector<detail::HullExtremes> summaries;
+    for (const auto& p : parts) {
+      all.insert(all.end(), p.begin(), p.end());
+      summaries.push_back(detail::hullExtremes(p));
+    }
+    // Every prefix of parts is a union too (the small ones fall below the filter's minimum).
+    for (std::size_t count = 1; count <= parts.size(); ++count) {
+      std::vector<const std::vector<Vector3d>*> pointers;
+      std::vector<const detail::HullExtremes*> extremes;
+      std::vector<Vector3d> concatenation;
+      for (std::size_t k = 0; k < count; ++k) {
+        pointers.push_back(&parts[k]);
+        extremes.push_back(&summaries[k]);
+        concatenation.insert(concatenation.end(), parts[k].begin(), parts[k].end());
+      }
+      const std::vector<Vector3d> expected = detail::hullCandidates(concatenation);
+      ASSERT_EQ(detail::hullCandidates(pointers, extremes, false), expected) << seed;
+      ASSERT_EQ(detail::hullCandidates(pointers, extremes), expected) << seed << " " << count;
+      total += concatenation.size();
+      skipped += concatenation.size() - expected.size();
+      // The box in a frame, to the bit: the lattice frame, a slight and a large turn.
+      std::mt19937 rng(seed * 31 + unsigned(count));
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (double angle : {0.0, 1e-9, 0.01, 0.7}) {
+        const Eigen::Matrix3d axes =
+            Eigen::AngleAxisd(angle, Vector3d(u(rng), u(rng), u(rng)).normalized())
+                .toRotationMatrix();
+        const OrientedBox a = boxInFrame(concatenation, axes);
+        const OrientedBox b = detail::boxInFrame(pointers, extremes, axes);
+        ASSERT_EQ(a.lo, b.lo) << seed << " " << count << " " << angle;
+        ASSERT_EQ(a.hi, b.hi) << seed << " " << count << " " << angle;
+      }
+    }
+  }
+  EXPECT_GT(skipped, total / 4) << "the unions' filter dropped almost nothing: a weak test";
 }
 
 }  // namespace
