@@ -165,28 +165,6 @@ bool cannotFitAbout(double height, const Eigen::Array4d& extents, const Eigen::V
   return height > sorted[2] * slack || diagonal > std::hypot(sorted[1], sorted[2]) * slack;
 }
 
-// Whether no rotation about an axis of @a frame can fit (cannotFitAbout() for each), from the
-// extents along the axes and the diagonals of each pair, on all the points before any hull.
-bool noRotationFits(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame,
-                    const Eigen::Vector3d& usable) {
-  using Array9 = Eigen::Array<double, 9, 1>;
-  Array9 lo = Array9::Constant(INFINITY), hi = -lo;
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = frame.transpose() * p;
-    Array9 keys;
-    keys << q.x(), q.y(), q.z(), q.y() + q.z(), q.y() - q.z(), q.z() + q.x(), q.z() - q.x(),
-        q.x() + q.y(), q.x() - q.y();
-    lo = lo.min(keys);
-    hi = hi.max(keys);
-  }
-  const Array9 e = hi - lo;
-  for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
-    const Eigen::Array4d flat(e[(k + 1) % 3], e[(k + 2) % 3], e[3 + 2 * k], e[4 + 2 * k]);
-    if (!cannotFitAbout(e[k], flat, usable)) return false;
-  }
-  return true;
-}
-
 // Rectangles about axis k of @a frame: hull edge directions and even samples.
 void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame, int k,
                  int samples, Search& search) {
@@ -232,6 +210,30 @@ void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix
 
 }  // namespace
 
+namespace detail {
+
+bool noRotationFits(const FrameExtents& x, const Eigen::Vector3d& usable) {
+  const FrameKeys e = x.hi - x.lo;
+  for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
+    const Eigen::Array4d flat(e[(k + 1) % 3], e[(k + 2) % 3], e[3 + 2 * k], e[4 + 2 * k]);
+    if (!cannotFitAbout(e[k], flat, usable)) return false;
+  }
+  return true;
+}
+
+BoxSearch firstFitAboutFrame(const std::vector<Eigen::Vector3d>& candidates,
+                             const Eigen::Matrix3d& frame, const Eigen::Vector3d& usable,
+                             int angleSamples, const OrientedBox& box) {
+  Search search{usable, true, {}, false};
+  search.offer(box);
+  for (int k = 0; k < 3 && !search.done(); ++k)
+    searchAbout(candidates, frame, k, std::max(angleSamples, 1), search);
+  if (!search.result.fits) search.result.fitting = search.result.smallest;
+  return search.result;
+}
+
+}  // namespace detail
+
 BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matrix3d& frame,
                       const Eigen::Vector3d& usable, const BoxSearchOptions& options) {
   Search search{usable, options.firstFit, {}, false};
@@ -240,15 +242,19 @@ BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matr
     if (!search.result.fits) search.result.fitting = search.result.smallest;
     return search.result;
   };
-  // A fit test about the frame alone: a bound on all the points may settle it before any hull.
-  if (options.firstFit && !options.aboutPrincipalAxes && noRotationFits(all, frame, usable)) {
-    search.offer(boxInFrame(all, frame));
-    return finish();
-  }
   // Every candidate depends only on the hull's vertices: drop the points surely inside it (many,
   // for a union of pieces: their shared faces).
-  const std::vector<Eigen::Vector3d> points =
-      all.size() > 64 && !options.hullFiltered ? detail::hullCandidates(all) : all;
+  const std::vector<Eigen::Vector3d> points = all.size() > 64 ? detail::hullCandidates(all) : all;
+  if (options.firstFit && !options.aboutPrincipalAxes) {  // a fit test about the frame alone
+    // A bound on the points may settle it before any hull (the candidates have the same extents).
+    const detail::FrameExtents extents = detail::frameExtents(points, frame);
+    const OrientedBox box = detail::frameBox(extents, frame);
+    if (detail::noRotationFits(extents, usable)) {
+      search.offer(box);
+      return finish();
+    }
+    return detail::firstFitAboutFrame(points, frame, usable, options.angleSamples, box);
+  }
   const int samples = std::max(options.angleSamples, 1);
   search.offer(boxInFrame(points, frame));
   for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, frame, k, samples, search);

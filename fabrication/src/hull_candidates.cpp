@@ -107,7 +107,10 @@ Merged mergeExtremes(const std::vector<const std::vector<Eigen::Vector3d>*>& par
 class PlaneBounds {
  public:
   PlaneBounds(const std::vector<Plane>& planes, double eps, double scale) {
-    for (const Plane& h : planes) mPlanes.push_back({h.normal, h.offset - eps - 1e-12 * scale});
+    for (const Plane& h : planes) {
+      mPlanes.push_back({h.normal, h.offset - eps - 1e-12 * scale});
+      mPositive.push_back(h.normal.array() > 0);
+    }
   }
   // The planes of @a among that the box [lo, hi] may cross, in order.
   void crossing(const std::vector<int>& among, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
@@ -115,14 +118,16 @@ class PlaneBounds {
     out.clear();
     for (int i : among) {
       const Plane& h = mPlanes[std::size_t(i)];
-      double bound = 0;
-      for (int a = 0; a < 3; ++a) bound += std::max(h.normal[a] * lo[a], h.normal[a] * hi[a]);
+      const auto& positive = mPositive[std::size_t(i)];
+      double bound = 0;  // the normal's greatest value over the box: at the corner it points to
+      for (int a = 0; a < 3; ++a) bound += h.normal[a] * (positive[a] ? hi[a] : lo[a]);
       if (!(bound < h.offset)) out.push_back(i);
     }
   }
 
  private:
   std::vector<Plane> mPlanes;
+  std::vector<Eigen::Array<bool, 3, 1>> mPositive;
 };
 
 }  // namespace
@@ -195,20 +200,21 @@ std::vector<Eigen::Vector3d> hullCandidates(
   std::iota(all.begin(), all.end(), 0);
   std::vector<Plane> tests;  // of a run: normals, and offsets less eps
   std::vector<Eigen::Vector3d> out;
+  out.reserve(e.size);
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const HullExtremes& x = *extremes[k];
     const std::vector<Eigen::Vector3d>& points = *parts[k];
     if (points.empty()) continue;
-    inPart = all;
     if (shortcuts)
       bounds.crossing(all, Eigen::Vector3d(x.lowest[0], x.lowest[1], x.lowest[2]),
                       Eigen::Vector3d(x.highest[0], x.highest[1], x.highest[2]), inPart);
-    for (std::size_t c = 0; c < x.chunkLo.size() && !inPart.empty(); ++c) {
-      inRun = inPart;
-      if (shortcuts) bounds.crossing(inPart, x.chunkLo[c], x.chunkHi[c], inRun);
-      if (inRun.empty()) continue;  // every point of the run is inside every plane
+    const std::vector<int>& partPlanes = shortcuts ? inPart : all;
+    for (std::size_t c = 0; c < x.chunkLo.size() && !partPlanes.empty(); ++c) {
+      if (shortcuts) bounds.crossing(partPlanes, x.chunkLo[c], x.chunkHi[c], inRun);
+      const std::vector<int>& runPlanes = shortcuts ? inRun : partPlanes;
+      if (runPlanes.empty()) continue;  // every point of the run is inside every plane
       tests.clear();
-      for (int i : inRun)
+      for (int i : runPlanes)
         tests.push_back({planes[std::size_t(i)].normal, planes[std::size_t(i)].offset - eps});
       const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
       for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) {
@@ -223,24 +229,31 @@ std::vector<Eigen::Vector3d> hullCandidates(
   return out;
 }
 
-OrientedBox boxInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
-                       const std::vector<const HullExtremes*>& extremes,
-                       const Eigen::Matrix3d& axes) {
-  OrientedBox box;
-  box.axes = axes;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+FrameExtents frameExtents(const std::vector<Eigen::Vector3d>& points,
+                          const Eigen::Matrix3d& frame) {
+  FrameExtents e;
+  for (const auto& p : points) {
+    const FrameKeys keys = frameKeys(frame.transpose() * p);
+    e.lo = e.lo.min(keys);
+    e.hi = e.hi.max(keys);
+  }
+  return e;
+}
+
+FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                          const std::vector<const HullExtremes*>& extremes,
+                          const Eigen::Matrix3d& frame) {
+  FrameExtents e;
   const auto add = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d q = axes.transpose() * p;
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
+    const FrameKeys keys = frameKeys(frame.transpose() * p);
+    e.lo = e.lo.min(keys);
+    e.hi = e.hi.max(keys);
   };
-  // Seed the box with the parts' extreme points, so that most runs fall inside it.
+  // Seed the extents with the parts' extreme points, so that most runs fall inside them.
   double scale = 0;
-  bool any = false;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const HullExtremes& x = *extremes[k];
     if (x.size == 0) continue;
-    any = true;
     for (int j = 0; j < 7; ++j) {
       add((*parts[k])[x.low[j]]);
       add((*parts[k])[x.high[j]]);
@@ -248,31 +261,43 @@ OrientedBox boxInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& p
     for (int a = 0; a < 3; ++a)
       scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
   }
-  if (!any) return box;
-  // A run whose box maps strictly inside [lo, hi], by a margin far above the rounding of the
-  // projection, cannot move it.
-  const double margin = 1e-12 * scale;
+  // Key j of a point is (up to rounding) directions.col(j) . p.
+  Eigen::Matrix<double, 3, 9> directions;
+  const Eigen::Matrix3d& f = frame;
+  directions << f.col(0), f.col(1), f.col(2), f.col(1) + f.col(2), f.col(1) - f.col(2),
+      f.col(2) + f.col(0), f.col(2) - f.col(0), f.col(0) + f.col(1), f.col(0) - f.col(1);
+  // A run whose box maps strictly inside every extent, by a margin far above the rounding of the
+  // keys, cannot move them.
+  const double margin = 1e-11 * scale;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const HullExtremes& x = *extremes[k];
     const std::vector<Eigen::Vector3d>& points = *parts[k];
     for (std::size_t c = 0; c < x.chunkLo.size(); ++c) {
       bool inside = true;
-      for (int i = 0; i < 3 && inside; ++i) {
+      for (int j = 0; j < 9 && inside; ++j) {
         double low = 0, high = 0;
         for (int a = 0; a < 3; ++a) {
-          const double u = axes(a, i) * x.chunkLo[c][a], v = axes(a, i) * x.chunkHi[c][a];
+          const double u = directions(a, j) * x.chunkLo[c][a],
+                       v = directions(a, j) * x.chunkHi[c][a];
           low += std::min(u, v);
           high += std::max(u, v);
         }
-        inside = low - margin > lo[i] && high + margin < hi[i];
+        inside = low - margin > e.lo[j] && high + margin < e.hi[j];
       }
       if (inside) continue;
       const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
       for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) add(points[i]);
     }
   }
-  box.lo = lo;
-  box.hi = hi;
+  return e;
+}
+
+OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame) {
+  OrientedBox box;
+  box.axes = frame;
+  if (e.empty()) return box;
+  box.lo = e.lo.head<3>().matrix();
+  box.hi = e.hi.head<3>().matrix();
   return box;
 }
 

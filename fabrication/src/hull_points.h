@@ -6,12 +6,14 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace polyfab::fabrication {
 struct OrientedBox;
-}
+struct BoxSearch;
+}  // namespace polyfab::fabrication
 
 namespace polyfab::fabrication::detail {
 
@@ -51,11 +53,45 @@ std::vector<Eigen::Vector3d> hullCandidates(
     const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
     const std::vector<const HullExtremes*>& extremes, bool shortcuts = true);
 
-/// @brief fabrication::boxInFrame() of the concatenation of @a parts, the same box to the bit,
-///        without reading every point: a run of points whose box maps inside the box found so far
-///        (seeded by the parts' extreme points) by a margin above rounding is skipped.
-OrientedBox boxInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
-                       const std::vector<const HullExtremes*>& extremes,
-                       const Eigen::Matrix3d& axes);
+/// @brief The keys of a point in a frame (q = frame^T p): its coordinates and the sums and
+///        differences of each pair (y + z, y - z, z + x, z - x, x + y, x - y), whose extents bound
+///        the boxes of every rotation about the frame's axes.
+using FrameKeys = Eigen::Array<double, 9, 1>;
+inline FrameKeys frameKeys(const Eigen::Vector3d& q) {
+  FrameKeys keys;
+  keys << q.x(), q.y(), q.z(), q.y() + q.z(), q.y() - q.z(), q.z() + q.x(), q.z() - q.x(),
+      q.x() + q.y(), q.x() - q.y();
+  return keys;
+}
+
+/// @brief The least and greatest frameKeys() of a point set; the first three are its box.
+struct FrameExtents {
+  FrameKeys lo = FrameKeys::Constant(INFINITY), hi = FrameKeys::Constant(-INFINITY);
+  bool empty() const { return !(lo[0] <= hi[0]); }
+};
+
+/// @brief The frame extents of @a points (one pass).
+FrameExtents frameExtents(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame);
+
+/// @brief frameExtents() of the concatenation of @a parts, the same to the bit, without reading
+///        every point: a run of points whose box maps inside the extents found so far (seeded by
+///        the parts' extreme points) by a margin above rounding is skipped.
+FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                          const std::vector<const HullExtremes*>& extremes,
+                          const Eigen::Matrix3d& frame);
+
+/// @brief The box in @a frame of the points with extents @a e (fabrication::boxInFrame()).
+OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame);
+
+/// @brief Whether no rotation about an axis of @a frame can fit @a usable, from the extents:
+///        the bound by which searchBoxes() settles a fit test before any hull.
+bool noRotationFits(const FrameExtents& e, const Eigen::Vector3d& usable);
+
+/// @brief The rest of searchBoxes()'s fit test about the frame's axes (firstFit, not about the
+///        principal axes) once noRotationFits() is false: @a candidates are the points' hull
+///        candidates (hullCandidates(), or all the points when few) and @a box their frameBox().
+BoxSearch firstFitAboutFrame(const std::vector<Eigen::Vector3d>& candidates,
+                             const Eigen::Matrix3d& frame, const Eigen::Vector3d& usable,
+                             int angleSamples, const OrientedBox& box);
 
 }  // namespace polyfab::fabrication::detail

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <queue>
 #include <tuple>
+#include <unordered_map>
 
 namespace polyfab::fabrication {
 
@@ -305,9 +306,52 @@ struct Exact {
     return m;
   }
 
+  // The sets one node larger than @a s within @a open, connected, in the order of s's nodes and
+  // their neighbours.
+  template <typename F>
+  void forEachGrowth(std::uint32_t s, std::uint32_t open, F&& f) const {
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (!(s >> i & 1)) continue;
+      for (const auto& [m, area] : nb[nodes[i]]) {
+        const int j = local[m];
+        if (j < 0 || !(open >> j & 1) || (s >> j & 1)) continue;
+        f(s | (1u << j));
+      }
+    }
+  }
+
+  // The verdicts of every set that growing {v} within @a open one neighbour at a time while it
+  // fits reaches: level by level, each level's sets tested concurrently (the test is a pure
+  // function of the set, so the verdicts do not depend on the threads).
+  std::unordered_map<std::uint32_t, ClusterVerdict> reachable(int v, std::uint32_t open) const {
+    std::unordered_map<std::uint32_t, ClusterVerdict> verdicts;
+    std::vector<std::uint32_t> level{1u << v};
+    std::vector<std::uint8_t> queued(std::size_t(1) << nodes.size(), 0);
+    queued[1u << v] = 1;
+    while (!level.empty()) {
+      std::vector<ClusterVerdict> judged(level.size());
+      tbb::parallel_for(std::size_t(0), level.size(),
+                        [&](std::size_t i) { judged[i] = judge(test, members(level[i])); });
+      std::vector<std::uint32_t> next;
+      for (std::size_t i = 0; i < level.size(); ++i) {
+        verdicts.emplace(level[i], judged[i]);
+        if (!judged[i].fits) continue;
+        forEachGrowth(level[i], open, [&](std::uint32_t t) {
+          if (!queued[t]) {
+            queued[t] = 1;
+            next.push_back(t);
+          }
+        });
+      }
+      level = std::move(next);
+    }
+    return verdicts;
+  }
+
   // Connected sets containing local node v within @a open, grown one neighbour at a time while
-  // they fit; accepted ones are collected with their verdicts.
+  // they fit; accepted ones are collected with their verdicts, in depth-first order.
   std::vector<std::pair<std::uint32_t, ClusterVerdict>> clustersFrom(int v, std::uint32_t open) {
+    const auto verdicts = reachable(v, open);
     std::vector<std::pair<std::uint32_t, ClusterVerdict>> found;
     std::vector<std::uint32_t> stack{1u << v};
     std::vector<std::uint8_t> seen(std::size_t(1) << nodes.size(), 0);
@@ -315,21 +359,15 @@ struct Exact {
     while (!stack.empty()) {
       const std::uint32_t s = stack.back();
       stack.pop_back();
-      const ClusterVerdict verdict = judge(test, members(s));
+      const ClusterVerdict& verdict = verdicts.at(s);
       if (!verdict.fits) continue;
       if (verdict.accept) found.emplace_back(s, verdict);
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (!(s >> i & 1)) continue;
-        for (const auto& [m, area] : nb[nodes[i]]) {
-          const int j = local[m];
-          if (j < 0 || !(open >> j & 1) || (s >> j & 1)) continue;
-          const std::uint32_t t = s | (1u << j);
-          if (!seen[t]) {
-            seen[t] = 1;
-            stack.push_back(t);
-          }
+      forEachGrowth(s, open, [&](std::uint32_t t) {
+        if (!seen[t]) {
+          seen[t] = 1;
+          stack.push_back(t);
         }
-      }
+      });
     }
     // Larger clusters first: good solutions early.
     std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {

@@ -166,7 +166,10 @@ class Judge {
     }
     Verdict v;
     v.frame = moments.frame();
-    const OrientedBox framed = detail::boxInFrame(parts.points, parts.extremes, v.frame);
+    // The members' box and rotation bound to the bit, without reading most of their points.
+    const detail::FrameExtents extents =
+        detail::frameExtents(parts.points, parts.extremes, v.frame);
+    const OrientedBox framed = detail::frameBox(extents, v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
     v.search.smallest = v.search.fitting = framed;
@@ -175,15 +178,11 @@ class Judge {
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
-    } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
-      BoxSearchOptions first = mOptions.boxes;
-      first.firstFit = true;  // a fit test: about the lattice frame's axes, 3 degree steps
-      first.aboutPrincipalAxes = false;
-      first.angleSamples = std::min(first.angleSamples, 30);
-      bool filtered = false;
-      const std::vector<Eigen::Vector3d> points = candidates(parts, filtered);
-      first.hullFiltered = filtered;
-      v.search = searchBoxes(points, v.frame, mUsable, first);
+    } else if (volume <= mUsable.prod() && !detail::noRotationFits(extents, mUsable)) {
+      // Else it cannot fit (too large, or no turn about the frame's axes can fit): no search.
+      // The fit test of searchBoxes() about the lattice frame's axes, 3 degree steps.
+      v.search = detail::firstFitAboutFrame(candidates(parts), v.frame, mUsable,
+                                            std::min(mOptions.boxes.angleSamples, 30), framed);
       v.fits = v.search.fits;
       v.volume = v.search.fitting.volume();
     }
@@ -201,26 +200,13 @@ class Judge {
     std::vector<const detail::HullExtremes*> extremes;
   };
 
-  // The members' hull points as the fit search would filter them (searchBoxes() on more than
-  // 64), without concatenating them first: the same points in the same order. Every box and
-  // extent of these equals that of all the members' points (the points dropped are inside the
-  // others' hull by a margin far above rounding), unless the points lie so far from the origin,
-  // relative to their extent, that the rounding of their coordinates nears that margin.
-  std::vector<Eigen::Vector3d> candidates(const Parts& parts, bool& filtered) const {
+  // The members' hull points as the fit search filters them (searchBoxes(): hullCandidates()
+  // of more than 64), the same points in the same order, without concatenating them first.
+  std::vector<Eigen::Vector3d> candidates(const Parts& parts) const {
     std::size_t size = 0;
-    Eigen::Array3d lo = Eigen::Array3d::Constant(INFINITY), hi = -lo;
-    for (const detail::HullExtremes* e : parts.extremes) {
-      size += e->size;
-      for (int a = 0; a < 3 && e->size > 0; ++a) {
-        lo[a] = std::min(lo[a], e->lowest[a]);
-        hi[a] = std::max(hi[a], e->highest[a]);
-      }
-    }
-    const double far = std::max(lo.abs().maxCoeff(), hi.abs().maxCoeff());
-    filtered = size > 64 && far < 1e5 * (hi - lo).maxCoeff();
-    if (filtered) return detail::hullCandidates(parts.points, parts.extremes);
+    for (const detail::HullExtremes* e : parts.extremes) size += e->size;
+    if (size > 64) return detail::hullCandidates(parts.points, parts.extremes);
     std::vector<Eigen::Vector3d> all;
-    all.reserve(size);
     for (const auto* p : parts.points) all.insert(all.end(), p->begin(), p->end());
     return all;
   }
@@ -423,15 +409,16 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   orient.support = options.support;
   orient.clearance = options.clearance;
   orient.angleSamples = options.boxes.angleSamples;
-  // The merge's own verdicts first (the judge is sequential), then every piece in parallel.
-  std::vector<Judge::Verdict> verdicts;
-  std::vector<BoxSearch> full;
-  std::vector<std::vector<Eigen::Vector3d>> hulls;
-  for (const auto& m : sources) {
-    verdicts.push_back(judge(m));
-    full.push_back(judge.fullSearch(m, options.boxes));
-    hulls.push_back(detail::hullCandidates(judge.points(m)));  // the poses need only these
-  }
+  // The merge's own verdicts and the least fitting boxes, then every piece, each in parallel
+  // (the judge is thread-safe, and every result a function of its piece alone).
+  std::vector<Judge::Verdict> verdicts(sources.size());
+  std::vector<BoxSearch> full(sources.size());
+  std::vector<std::vector<Eigen::Vector3d>> hulls(sources.size());
+  tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t k) {
+    verdicts[k] = judge(sources[k]);
+    full[k] = judge.fullSearch(sources[k], options.boxes);
+    hulls[k] = detail::hullCandidates(judge.points(sources[k]));  // the poses need only these
+  });
   plan.pieces.resize(sources.size());
   tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t k) {
     PlannedPiece& p = plan.pieces[k];

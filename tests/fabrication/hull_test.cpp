@@ -1,6 +1,8 @@
 // The hull filter of the fit searches against its brute-force twin: CGAL's exact extreme points.
 // Its version for unions of parts (the plan's clusters of pieces) against the filter of their
-// concatenation, and its shortcuts against the plain test of every point.
+// concatenation, its shortcuts against the plain test of every point, and the extents of a union
+// (box and rotation bound) from the parts against those of all the points and of the filtered
+// ones.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
@@ -150,17 +152,22 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
       ASSERT_EQ(detail::hullCandidates(pointers, extremes), expected) << seed << " " << count;
       total += concatenation.size();
       skipped += concatenation.size() - expected.size();
-      // The box in a frame, to the bit: the lattice frame, a slight and a large turn.
+      // The extents in a frame, to the bit, from the parts, from the concatenation and from the
+      // filtered points; the first three are the box: the lattice frame, slight and large turns.
       std::mt19937 rng(seed * 31 + unsigned(count));
       std::uniform_real_distribution<double> u(-1, 1);
       for (double angle : {0.0, 1e-9, 0.01, 0.7}) {
         const Eigen::Matrix3d axes =
             Eigen::AngleAxisd(angle, Vector3d(u(rng), u(rng), u(rng)).normalized())
                 .toRotationMatrix();
-        const OrientedBox a = boxInFrame(concatenation, axes);
-        const OrientedBox b = detail::boxInFrame(pointers, extremes, axes);
-        ASSERT_EQ(a.lo, b.lo) << seed << " " << count << " " << angle;
-        ASSERT_EQ(a.hi, b.hi) << seed << " " << count << " " << angle;
+        const detail::FrameExtents a = detail::frameExtents(concatenation, axes);
+        const detail::FrameExtents b = detail::frameExtents(pointers, extremes, axes);
+        const detail::FrameExtents c = detail::frameExtents(expected, axes);
+        ASSERT_TRUE((a.lo == b.lo).all() && (a.hi == b.hi).all()) << seed << " " << angle;
+        ASSERT_TRUE((a.lo == c.lo).all() && (a.hi == c.hi).all()) << seed << " " << angle;
+        const OrientedBox box = boxInFrame(concatenation, axes);
+        ASSERT_EQ(detail::frameBox(b, axes).lo, box.lo);
+        ASSERT_EQ(detail::frameBox(b, axes).hi, box.hi);
       }
     }
   }

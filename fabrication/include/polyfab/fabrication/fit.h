@@ -40,9 +40,6 @@ struct BoxSearchOptions {
   /// Also the box in the principal axes of the points and the rotations about them (not only
   /// the given frame's).
   bool aboutPrincipalAxes = true;
-  /// The points are already the filter's output (searchBoxes() drops the points surely inside
-  /// their hull first): skip it. The filter gives its own output back, so only time changes.
-  bool hullFiltered = false;
 };
 
 /// @brief What searchBoxes() found.
