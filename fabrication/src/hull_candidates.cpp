@@ -240,54 +240,83 @@ FrameExtents frameExtents(const std::vector<Eigen::Vector3d>& points,
   return e;
 }
 
+namespace {
+
+// The parts of a union in a frame: the keys of their extreme points (a subset of the points:
+// inner extents), the keys' directions and a margin far above the keys' rounding.
+struct PartsInFrame {
+  FrameExtents seeds;
+  Eigen::Matrix<double, 3, 9> directions;  // key j of p is (up to rounding) directions.col(j) . p
+  double margin = 0;
+
+  PartsInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+               const std::vector<const HullExtremes*>& extremes, const Eigen::Matrix3d& f) {
+    double scale = 0;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const HullExtremes& x = *extremes[k];
+      if (x.size == 0) continue;
+      for (int j = 0; j < 7; ++j)
+        for (std::size_t i : {x.low[j], x.high[j]}) {
+          const FrameKeys keys = frameKeys(f.transpose() * (*parts[k])[i]);
+          seeds.lo = seeds.lo.min(keys);
+          seeds.hi = seeds.hi.max(keys);
+        }
+      for (int a = 0; a < 3; ++a)
+        scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
+    }
+    directions << f.col(0), f.col(1), f.col(2), f.col(1) + f.col(2), f.col(1) - f.col(2),
+        f.col(2) + f.col(0), f.col(2) - f.col(0), f.col(0) + f.col(1), f.col(0) - f.col(1);
+    margin = 1e-11 * scale;
+  }
+
+  // Bounds of key j over the box [lo, hi], widened by the margin.
+  std::pair<double, double> bounds(int j, const Eigen::Vector3d& lo,
+                                   const Eigen::Vector3d& hi) const {
+    double low = 0, high = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double u = directions(a, j) * lo[a], v = directions(a, j) * hi[a];
+      low += std::min(u, v);
+      high += std::max(u, v);
+    }
+    return {low - margin, high + margin};
+  }
+};
+
+}  // namespace
+
 FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
                           const std::vector<const HullExtremes*>& extremes,
-                          const Eigen::Matrix3d& frame) {
-  FrameExtents e;
-  const auto add = [&](const Eigen::Vector3d& p) {
-    const FrameKeys keys = frameKeys(frame.transpose() * p);
-    e.lo = e.lo.min(keys);
-    e.hi = e.hi.max(keys);
-  };
-  // Seed the extents with the parts' extreme points, so that most runs fall inside them.
-  double scale = 0;
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    const HullExtremes& x = *extremes[k];
-    if (x.size == 0) continue;
-    for (int j = 0; j < 7; ++j) {
-      add((*parts[k])[x.low[j]]);
-      add((*parts[k])[x.high[j]]);
-    }
-    for (int a = 0; a < 3; ++a)
-      scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
-  }
-  // Key j of a point is (up to rounding) directions.col(j) . p.
-  Eigen::Matrix<double, 3, 9> directions;
-  const Eigen::Matrix3d& f = frame;
-  directions << f.col(0), f.col(1), f.col(2), f.col(1) + f.col(2), f.col(1) - f.col(2),
-      f.col(2) + f.col(0), f.col(2) - f.col(0), f.col(0) + f.col(1), f.col(0) - f.col(1);
-  // A run whose box maps strictly inside every extent, by a margin far above the rounding of the
-  // keys, cannot move them.
-  const double margin = 1e-11 * scale;
+                          const Eigen::Matrix3d& frame, int keys) {
+  const PartsInFrame in(parts, extremes, frame);
+  FrameExtents e = in.seeds;  // seeded, so that most runs fall inside
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const HullExtremes& x = *extremes[k];
     const std::vector<Eigen::Vector3d>& points = *parts[k];
     for (std::size_t c = 0; c < x.chunkLo.size(); ++c) {
+      // A run whose box maps strictly inside every extent cannot move them.
       bool inside = true;
-      for (int j = 0; j < 9 && inside; ++j) {
-        double low = 0, high = 0;
-        for (int a = 0; a < 3; ++a) {
-          const double u = directions(a, j) * x.chunkLo[c][a],
-                       v = directions(a, j) * x.chunkHi[c][a];
-          low += std::min(u, v);
-          high += std::max(u, v);
-        }
-        inside = low - margin > e.lo[j] && high + margin < e.hi[j];
+      for (int j = 0; j < keys && inside; ++j) {
+        const auto [low, high] = in.bounds(j, x.chunkLo[c], x.chunkHi[c]);
+        inside = low > e.lo[j] && high < e.hi[j];
       }
       if (inside) continue;
       const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
-      for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) add(points[i]);
+      for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) {
+        const Eigen::Vector3d q = frame.transpose() * points[i];
+        if (keys <= 3) {  // the box alone
+          e.lo.head<3>() = e.lo.head<3>().min(q.array());
+          e.hi.head<3>() = e.hi.head<3>().max(q.array());
+          continue;
+        }
+        const FrameKeys k = frameKeys(q);
+        e.lo = e.lo.min(k);
+        e.hi = e.hi.max(k);
+      }
     }
+  }
+  if (keys < 9) {  // only the first keys are the points'
+    e.lo.tail(9 - keys) = in.seeds.lo.tail(9 - keys);
+    e.hi.tail(9 - keys) = in.seeds.hi.tail(9 - keys);
   }
   return e;
 }

@@ -73,18 +73,21 @@ struct FrameExtents {
 /// @brief The frame extents of @a points (one pass).
 FrameExtents frameExtents(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame);
 
-/// @brief frameExtents() of the concatenation of @a parts, the same to the bit, without reading
-///        every point: a run of points whose box maps inside the extents found so far (seeded by
-///        the parts' extreme points) by a margin above rounding is skipped.
+/// @brief frameExtents() of the concatenation of @a parts, the same to the bit on the first
+///        @a keys keys (3: the box), without reading every point: a run of points whose box maps
+///        inside the extents found so far (seeded by the parts' extreme points) by a margin above
+///        rounding is skipped. The other keys are only the extents of the parts' extreme points
+///        (inside the true ones; all of them with @a keys 0, from the summaries alone).
 FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
                           const std::vector<const HullExtremes*>& extremes,
-                          const Eigen::Matrix3d& frame);
+                          const Eigen::Matrix3d& frame, int keys = 9);
 
 /// @brief The box in @a frame of the points with extents @a e (fabrication::boxInFrame()).
 OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame);
 
 /// @brief Whether no rotation about an axis of @a frame can fit @a usable, from the extents:
-///        the bound by which searchBoxes() settles a fit test before any hull.
+///        the bound by which searchBoxes() settles a fit test before any hull. Monotone: true
+///        for some extents means true for any larger ones.
 bool noRotationFits(const FrameExtents& e, const Eigen::Vector3d& usable);
 
 /// @brief The rest of searchBoxes()'s fit test about the frame's axes (firstFit, not about the

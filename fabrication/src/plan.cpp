@@ -166,10 +166,9 @@ class Judge {
     }
     Verdict v;
     v.frame = moments.frame();
-    // The members' box and rotation bound to the bit, without reading most of their points.
-    const detail::FrameExtents extents =
-        detail::frameExtents(parts.points, parts.extremes, v.frame);
-    const OrientedBox framed = detail::frameBox(extents, v.frame);
+    // The members' box to the bit, without reading most of their points.
+    const OrientedBox framed =
+        detail::frameBox(detail::frameExtents(parts.points, parts.extremes, v.frame, 3), v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
     v.search.smallest = v.search.fitting = framed;
@@ -178,13 +177,21 @@ class Judge {
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
-    } else if (volume <= mUsable.prod() && !detail::noRotationFits(extents, mUsable)) {
-      // Else it cannot fit (too large, or no turn about the frame's axes can fit): no search.
-      // The fit test of searchBoxes() about the lattice frame's axes, 3 degree steps.
-      v.search = detail::firstFitAboutFrame(candidates(parts), v.frame, mUsable,
-                                            std::min(mOptions.boxes.angleSamples, 30), framed);
-      v.fits = v.search.fits;
-      v.volume = v.search.fitting.volume();
+    } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
+      // searchBoxes()'s fit test about the lattice frame's axes, 3 degree steps, settled first by
+      // its rotation bound where it can be: on the extents of the members' extreme points (inside
+      // the true ones, and the bound is monotone in them), then on those of the hull candidates
+      // (the same as all the points').
+      if (!detail::noRotationFits(detail::frameExtents(parts.points, parts.extremes, v.frame, 0),
+                                  mUsable)) {
+        const std::vector<Eigen::Vector3d> points = candidates(parts);
+        if (!detail::noRotationFits(detail::frameExtents(points, v.frame), mUsable)) {
+          v.search = detail::firstFitAboutFrame(points, v.frame, mUsable,
+                                                std::min(mOptions.boxes.angleSamples, 30), framed);
+          v.fits = v.search.fits;
+          v.volume = v.search.fitting.volume();
+        }
+      }
     }
     v.box = isLatticeBox(members);
     if (mOptions.merge == MergeMode::Free && v.fits && members.size() > 1)

@@ -2,7 +2,7 @@
 // Its version for unions of parts (the plan's clusters of pieces) against the filter of their
 // concatenation, its shortcuts against the plain test of every point, and the extents of a union
 // (box and rotation bound) from the parts against those of all the points and of the filtered
-// ones.
+// ones, and the inner bounds on them from the parts' summaries alone.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
@@ -166,8 +166,12 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
         ASSERT_TRUE((a.lo == b.lo).all() && (a.hi == b.hi).all()) << seed << " " << angle;
         ASSERT_TRUE((a.lo == c.lo).all() && (a.hi == c.hi).all()) << seed << " " << angle;
         const OrientedBox box = boxInFrame(concatenation, axes);
-        ASSERT_EQ(detail::frameBox(b, axes).lo, box.lo);
-        ASSERT_EQ(detail::frameBox(b, axes).hi, box.hi);
+        const detail::FrameExtents three = detail::frameExtents(pointers, extremes, axes, 3);
+        ASSERT_EQ(detail::frameBox(three, axes).lo, box.lo);
+        ASSERT_EQ(detail::frameBox(three, axes).hi, box.hi);
+        // The extreme points' extents, from the summaries alone, lie inside.
+        const detail::FrameExtents inner = detail::frameExtents(pointers, extremes, axes, 0);
+        ASSERT_TRUE((a.lo <= inner.lo).all() && (inner.hi <= a.hi).all()) << seed;
       }
     }
   }
