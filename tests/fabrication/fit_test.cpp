@@ -5,7 +5,9 @@
 #include <polyfab/io/error.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace {
 
@@ -112,6 +114,55 @@ TEST(Fit, WedgeBoxByHand) {
 TEST(Fit, ConvexHull2dDropsInnerAndCollinearPoints) {
   const auto h = fab::convexHull2d({{0, 0}, {2, 0}, {1, 0}, {2, 2}, {0, 2}, {1, 1}, {0, 2}});
   EXPECT_EQ(h.size(), 4u);
+}
+
+// The hull's vertices by brute force: the ends of the directed edges (a, b) with every point on
+// their left or on the segment itself (exact on small integers).
+std::vector<Eigen::Vector2d> bruteHull(const std::vector<Eigen::Vector2d>& p) {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& a : p)
+    for (const auto& b : p) {
+      if (a == b) continue;
+      bool edge = true;
+      for (const auto& q : p) {
+        const double c = (b - a).x() * (q - a).y() - (b - a).y() * (q - a).x();
+        const bool onSegment = c == 0 && (q - a).dot(q - b) <= 0;
+        if (c < 0 || (c == 0 && !onSegment)) edge = false;
+      }
+      if (edge) out.push_back(a);
+    }
+  const auto less = [](const Eigen::Vector2d& x, const Eigen::Vector2d& y) {
+    return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
+  };
+  std::sort(out.begin(), out.end(), less);
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+TEST(Fit, ConvexHull2dMatchesBruteForceOnIntegerClouds) {
+  // Small integer coordinates (exact crosses): many ties among the extremes, collinear points on
+  // the edges and duplicates, in sets large enough for the Akl-Toussaint step (16 points on).
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + int(rng() % 120), range = 2 + int(rng() % 12);
+    std::vector<Eigen::Vector2d> p;
+    for (int i = 0; i < n; ++i)
+      p.emplace_back(double(int(rng() % range)), double(int(rng() % range)) - 3);
+    std::vector<Eigen::Vector2d> hull = fab::convexHull2d(p);
+    for (std::size_t i = 0; hull.size() >= 3 && i < hull.size(); ++i) {  // counter-clockwise
+      const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()],
+                            c = hull[(i + 2) % hull.size()];
+      EXPECT_GT((b - a).x() * (c - b).y() - (b - a).y() * (c - b).x(), 0) << trial;
+    }
+    const auto less = [](const Eigen::Vector2d& x, const Eigen::Vector2d& y) {
+      return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
+    };
+    std::sort(hull.begin(), hull.end(), less);
+    const std::vector<Eigen::Vector2d> expected = bruteHull(p);
+    if (expected.size() >= 3) {
+      EXPECT_EQ(hull, expected) << trial << " n " << n;
+    }
+  }
 }
 
 }  // namespace
