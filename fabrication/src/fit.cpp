@@ -65,7 +65,29 @@ void dropInterior(std::vector<Eigen::Vector2d>& p) {
     const Eigen::Vector2d& b = poly[i + 1 < n ? i + 1 : 0];
     edges[i] = {poly[i], Eigen::Vector2d(b.x() - poly[i].x(), b.y() - poly[i].y())};
   }
+  // A box inside every edge by a margin far above the rounding of the edge tests (points within
+  // @c scale of the origin): the edge tests pass for all its points.
+  double scale = 0;
+  for (const auto& v : poly) scale = std::max({scale, std::abs(v.x()), std::abs(v.y())});
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& v : poly) centre += v;
+  centre /= double(n);
+  const Eigen::Vector2d half((best[1] - best[0]) / 2, (best[3] - best[2]) / 2);
+  double t = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Edge& g = edges[i];
+    const double level = g.d.x() * (centre.y() - g.a.y()) - g.d.y() * (centre.x() - g.a.x());
+    const double margin = 1e-11 * (std::abs(g.d.x()) + std::abs(g.d.y())) * scale;
+    t = std::min(t,
+                 (level - margin) / (std::abs(g.d.x()) * half.y() + std::abs(g.d.y()) * half.x()));
+  }
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  if (t > 0 && std::isfinite(t)) {
+    lo = centre - t * (1 - 1e-6) * half;
+    hi = centre + t * (1 - 1e-6) * half;
+  }
   const auto inside = [&](const Eigen::Vector2d& q) {
+    if (q.x() > lo.x() && q.x() < hi.x() && q.y() > lo.y() && q.y() < hi.y()) return true;
     for (std::size_t i = 0; i < n; ++i) {
       const Edge& g = edges[i];
       if (g.d.x() * (q.y() - g.a.y()) - g.d.y() * (q.x() - g.a.x()) <= 0) return false;
