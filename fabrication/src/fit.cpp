@@ -28,15 +28,26 @@ namespace {
 // x + y and x - y (they cannot be hull vertices), so that only few points are sorted.
 void dropInterior(std::vector<Eigen::Vector2d>& p) {
   if (p.size() < 16) return;
-  const auto key = [](const Eigen::Vector2d& q, int k) {
-    return k == 0 ? q.x() : k == 1 ? q.y() : k == 2 ? q.x() + q.y() : q.x() - q.y();
+  // Min and max per key, first on ties.
+  const auto keys = [](const Eigen::Vector2d& q) {
+    return std::array<double, 4>{q.x(), q.y(), q.x() + q.y(), q.x() - q.y()};
   };
-  std::array<std::size_t, 8> e{};  // min and max per key
-  for (std::size_t i = 1; i < p.size(); ++i)
+  std::array<std::size_t, 8> e{};
+  std::array<double, 8> best{};
+  for (int k = 0; k < 4; ++k) best[2 * k] = best[2 * k + 1] = keys(p[0])[k];
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const std::array<double, 4> key = keys(p[i]);
     for (int k = 0; k < 4; ++k) {
-      if (key(p[i], k) < key(p[e[2 * k]], k)) e[2 * k] = i;
-      if (key(p[i], k) > key(p[e[2 * k + 1]], k)) e[2 * k + 1] = i;
+      if (key[k] < best[2 * k]) {
+        best[2 * k] = key[k];
+        e[2 * k] = i;
+      }
+      if (key[k] > best[2 * k + 1]) {
+        best[2 * k + 1] = key[k];
+        e[2 * k + 1] = i;
+      }
     }
+  }
   // Counter-clockwise order: min y, max x-y, max x, max x+y, max y, min x-y, min x, min x+y.
   const std::size_t order[8] = {e[2], e[7], e[1], e[5], e[3], e[6], e[0], e[4]};
   std::vector<Eigen::Vector2d> poly;
@@ -44,11 +55,42 @@ void dropInterior(std::vector<Eigen::Vector2d>& p) {
     if (poly.empty() || poly.back() != p[i]) poly.push_back(p[i]);
   while (poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
   if (poly.size() < 3) return;
+  // Each edge from a to b: a, and b - a.
+  struct Edge {
+    Eigen::Vector2d a, d;
+  };
+  std::array<Edge, 8> edges;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& b = poly[i + 1 < n ? i + 1 : 0];
+    edges[i] = {poly[i], Eigen::Vector2d(b.x() - poly[i].x(), b.y() - poly[i].y())};
+  }
+  // A box inside every edge by a margin far above the rounding of the edge tests (points within
+  // @c scale of the origin): the edge tests pass for all its points.
+  double scale = 0;
+  for (const auto& v : poly) scale = std::max({scale, std::abs(v.x()), std::abs(v.y())});
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& v : poly) centre += v;
+  centre /= double(n);
+  const Eigen::Vector2d half((best[1] - best[0]) / 2, (best[3] - best[2]) / 2);
+  double t = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Edge& g = edges[i];
+    const double level = g.d.x() * (centre.y() - g.a.y()) - g.d.y() * (centre.x() - g.a.x());
+    const double margin = 1e-11 * (std::abs(g.d.x()) + std::abs(g.d.y())) * scale;
+    t = std::min(t,
+                 (level - margin) / (std::abs(g.d.x()) * half.y() + std::abs(g.d.y()) * half.x()));
+  }
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  if (t > 0 && std::isfinite(t)) {
+    lo = centre - t * (1 - 1e-6) * half;
+    hi = centre + t * (1 - 1e-6) * half;
+  }
   const auto inside = [&](const Eigen::Vector2d& q) {
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-      const Eigen::Vector2d& a = poly[i];
-      const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
-      if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) <= 0) return false;
+    if (q.x() > lo.x() && q.x() < hi.x() && q.y() > lo.y() && q.y() < hi.y()) return true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Edge& g = edges[i];
+      if (g.d.x() * (q.y() - g.a.y()) - g.d.y() * (q.x() - g.a.x()) <= 0) return false;
     }
     return true;
   };
@@ -145,28 +187,6 @@ bool cannotFitAbout(double height, const Eigen::Array4d& extents, const Eigen::V
   return height > sorted[2] * slack || diagonal > std::hypot(sorted[1], sorted[2]) * slack;
 }
 
-// Whether no rotation about an axis of @a frame can fit (cannotFitAbout() for each), from the
-// extents along the axes and the diagonals of each pair, on all the points before any hull.
-bool noRotationFits(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame,
-                    const Eigen::Vector3d& usable) {
-  using Array9 = Eigen::Array<double, 9, 1>;
-  Array9 lo = Array9::Constant(INFINITY), hi = -lo;
-  for (const auto& p : points) {
-    const Eigen::Vector3d q = frame.transpose() * p;
-    Array9 keys;
-    keys << q.x(), q.y(), q.z(), q.y() + q.z(), q.y() - q.z(), q.z() + q.x(), q.z() - q.x(),
-        q.x() + q.y(), q.x() - q.y();
-    lo = lo.min(keys);
-    hi = hi.max(keys);
-  }
-  const Array9 e = hi - lo;
-  for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
-    const Eigen::Array4d flat(e[(k + 1) % 3], e[(k + 2) % 3], e[3 + 2 * k], e[4 + 2 * k]);
-    if (!cannotFitAbout(e[k], flat, usable)) return false;
-  }
-  return true;
-}
-
 // Rectangles about axis k of @a frame: hull edge directions and even samples.
 void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame, int k,
                  int samples, Search& search) {
@@ -212,6 +232,30 @@ void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix
 
 }  // namespace
 
+namespace detail {
+
+bool noRotationFits(const FrameExtents& x, const Eigen::Vector3d& usable) {
+  const FrameKeys e = x.hi - x.lo;
+  for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
+    const Eigen::Array4d flat(e[(k + 1) % 3], e[(k + 2) % 3], e[3 + 2 * k], e[4 + 2 * k]);
+    if (!cannotFitAbout(e[k], flat, usable)) return false;
+  }
+  return true;
+}
+
+BoxSearch firstFitAboutFrame(const std::vector<Eigen::Vector3d>& candidates,
+                             const Eigen::Matrix3d& frame, const Eigen::Vector3d& usable,
+                             int angleSamples, const OrientedBox& box) {
+  Search search{usable, true, {}, false};
+  search.offer(box);
+  for (int k = 0; k < 3 && !search.done(); ++k)
+    searchAbout(candidates, frame, k, std::max(angleSamples, 1), search);
+  if (!search.result.fits) search.result.fitting = search.result.smallest;
+  return search.result;
+}
+
+}  // namespace detail
+
 BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matrix3d& frame,
                       const Eigen::Vector3d& usable, const BoxSearchOptions& options) {
   Search search{usable, options.firstFit, {}, false};
@@ -220,14 +264,19 @@ BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matr
     if (!search.result.fits) search.result.fitting = search.result.smallest;
     return search.result;
   };
-  // A fit test about the frame alone: a bound on all the points may settle it before any hull.
-  if (options.firstFit && !options.aboutPrincipalAxes && noRotationFits(all, frame, usable)) {
-    search.offer(boxInFrame(all, frame));
-    return finish();
-  }
   // Every candidate depends only on the hull's vertices: drop the points surely inside it (many,
   // for a union of pieces: their shared faces).
   const std::vector<Eigen::Vector3d> points = all.size() > 64 ? detail::hullCandidates(all) : all;
+  if (options.firstFit && !options.aboutPrincipalAxes) {  // a fit test about the frame alone
+    // A bound on the points may settle it before any hull (the candidates have the same extents).
+    const detail::FrameExtents extents = detail::frameExtents(points, frame);
+    const OrientedBox box = detail::frameBox(extents, frame);
+    if (detail::noRotationFits(extents, usable)) {
+      search.offer(box);
+      return finish();
+    }
+    return detail::firstFitAboutFrame(points, frame, usable, options.angleSamples, box);
+  }
   const int samples = std::max(options.angleSamples, 1);
   search.offer(boxInFrame(points, frame));
   for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, frame, k, samples, search);

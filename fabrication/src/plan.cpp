@@ -81,6 +81,7 @@ void checkOptions(const PlanOptions& o) {
 struct Nodes {
   std::vector<PieceSoup> soups;
   std::vector<std::vector<Eigen::Vector3d>> hulls;
+  std::vector<detail::HullExtremes> extremes;  ///< of each hull, for the filter of unions
   std::vector<FrameMoments> moments;
   MergeGraph graph;
 };
@@ -90,6 +91,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
   const std::size_t count = pieces.pieces.size();
   n.soups.resize(count);
   n.hulls.resize(count);
+  n.extremes.resize(count);
   n.moments.resize(count);
   n.graph.volume.resize(count);
   std::vector<std::map<int, double>> areas(count);  // per piece: higher neighbour -> area
@@ -105,6 +107,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
     for (std::size_t k = 0; k < soup.points.size(); ++k)
       n.moments[i].add(soup.latticePoints[k], soup.points[k]);
     n.hulls[i] = detail::hullCandidates(soup.points);
+    n.extremes[i] = detail::hullExtremes(n.hulls[i]);
     n.soups[i] = std::move(soup);
   });
   for (std::size_t i = 0; i < count; ++i)
@@ -152,36 +155,43 @@ class Judge {
       auto it = mMemo.find(members);
       if (it != mMemo.end()) return it->second;
     }
-    std::vector<Eigen::Vector3d> points;
     FrameMoments moments;
     double volume = 0;
+    Parts parts;
     for (int m : members) {
-      points.insert(points.end(), mNodes.hulls[m].begin(), mNodes.hulls[m].end());
       moments += mNodes.moments[m];
       volume += mNodes.graph.volume[m];
+      parts.points.push_back(&mNodes.hulls[m]);
+      parts.extremes.push_back(&mNodes.extremes[m]);
     }
     Verdict v;
     v.frame = moments.frame();
-    const OrientedBox framed = boxInFrame(points, v.frame);
+    // The members' box to the bit, without reading most of their points.
+    const OrientedBox framed =
+        detail::frameBox(detail::frameExtents(parts.points, parts.extremes, v.frame, 3), v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
+    v.search.smallest = v.search.fitting = framed;
+    v.volume = framed.volume();
     std::array<int, 3> permutation;
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
-      v.search.smallest = v.search.fitting = framed;
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
-      v.volume = framed.volume();
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
-      BoxSearchOptions first = mOptions.boxes;
-      first.firstFit = true;  // a fit test: about the lattice frame's axes, 3 degree steps
-      first.aboutPrincipalAxes = false;
-      first.angleSamples = std::min(first.angleSamples, 30);
-      v.search = searchBoxes(points, v.frame, mUsable, first);
-      v.fits = v.search.fits;
-      v.volume = v.search.fitting.volume();
-    } else {
-      v.search.smallest = v.search.fitting = boxInFrame(points, v.frame);
-      v.volume = v.search.fitting.volume();
+      // searchBoxes()'s fit test about the lattice frame's axes, 3 degree steps, settled first by
+      // its rotation bound where it can be: on the extents of the members' extreme points (inside
+      // the true ones, and the bound is monotone in them), then on those of the hull candidates
+      // (the same as all the points').
+      if (!detail::noRotationFits(detail::frameExtents(parts.points, parts.extremes, v.frame, 0),
+                                  mUsable)) {
+        const std::vector<Eigen::Vector3d> points = candidates(parts);
+        if (!detail::noRotationFits(detail::frameExtents(points, v.frame), mUsable)) {
+          v.search = detail::firstFitAboutFrame(points, v.frame, mUsable,
+                                                std::min(mOptions.boxes.angleSamples, 30), framed);
+          v.fits = v.search.fits;
+          v.volume = v.search.fitting.volume();
+        }
+      }
     }
     v.box = isLatticeBox(members);
     if (mOptions.merge == MergeMode::Free && v.fits && members.size() > 1)
@@ -191,6 +201,23 @@ class Judge {
   }
 
  private:
+  // The members' hull points and their summaries, in member order.
+  struct Parts {
+    std::vector<const std::vector<Eigen::Vector3d>*> points;
+    std::vector<const detail::HullExtremes*> extremes;
+  };
+
+  // The members' hull points as the fit search filters them (searchBoxes(): hullCandidates()
+  // of more than 64), the same points in the same order, without concatenating them first.
+  std::vector<Eigen::Vector3d> candidates(const Parts& parts) const {
+    std::size_t size = 0;
+    for (const detail::HullExtremes* e : parts.extremes) size += e->size;
+    if (size > 64) return detail::hullCandidates(parts.points, parts.extremes);
+    std::vector<Eigen::Vector3d> all;
+    for (const auto* p : parts.points) all.insert(all.end(), p->begin(), p->end());
+    return all;
+  }
+
   std::vector<int> cuboidsOf(const std::vector<int>& members) const {
     std::vector<int> out;
     for (int m : members)
@@ -389,15 +416,16 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   orient.support = options.support;
   orient.clearance = options.clearance;
   orient.angleSamples = options.boxes.angleSamples;
-  // The merge's own verdicts first (the judge is sequential), then every piece in parallel.
-  std::vector<Judge::Verdict> verdicts;
-  std::vector<BoxSearch> full;
-  std::vector<std::vector<Eigen::Vector3d>> hulls;
-  for (const auto& m : sources) {
-    verdicts.push_back(judge(m));
-    full.push_back(judge.fullSearch(m, options.boxes));
-    hulls.push_back(detail::hullCandidates(judge.points(m)));  // the poses need only these
-  }
+  // The merge's own verdicts and the least fitting boxes, then every piece, each in parallel
+  // (the judge is thread-safe, and every result a function of its piece alone).
+  std::vector<Judge::Verdict> verdicts(sources.size());
+  std::vector<BoxSearch> full(sources.size());
+  std::vector<std::vector<Eigen::Vector3d>> hulls(sources.size());
+  tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t k) {
+    verdicts[k] = judge(sources[k]);
+    full[k] = judge.fullSearch(sources[k], options.boxes);
+    hulls[k] = detail::hullCandidates(judge.points(sources[k]));  // the poses need only these
+  });
   plan.pieces.resize(sources.size());
   tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t k) {
     PlannedPiece& p = plan.pieces[k];
