@@ -378,6 +378,17 @@ TEST(ExactUntangle, RepairPairsClose) {
   }
 }
 
+// Decompose and map a polycube folded by hand: snapping's turned elements are all turned back
+// and the pieces are exact.
+void mapFoldedAndExpectExact(ExactRun& r) {
+  r.lattice = vdb::rasterize(r.polycube);
+  r.decomposition = sweep::decompose(r.lattice, {});
+  r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
+  EXPECT_GT(r.pieces.exact.turnedElements, 0u);
+  EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
+  expectExact(r);
+}
+
 // A surface pair whose snapped polycube has a face vertex pushed across its neighbours within
 // its plane, as snapping does near polycube edges of real data (the pair's own polycube, and so
 // its charts, stay clean). Untangled, the pieces close and the skin is still exactly the model.
@@ -410,12 +421,7 @@ TEST(ExactUntangle, FoldedSurfaceTriangleIsTurnedBack) {
   Vector3d target = P[moved] + 1.5 * (P[far] - P[moved]);
   target[axis] = P[moved][axis];
   P[moved] = target;
-  r.lattice = vdb::rasterize(r.polycube);
-  r.decomposition = sweep::decompose(r.lattice, {});
-  r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
-  EXPECT_GT(r.pieces.exact.turnedElements, 0u);
-  EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
-  expectExact(r);
+  mapFoldedAndExpectExact(r);
 }
 
 }  // namespace
@@ -463,14 +469,7 @@ struct Folded {
         EXPECT_EQ(before[v][a], after[v][a]) << "vertex " << v << " left its plane";
       }
   }
-  void mapAndExpectExact() {
-    r.lattice = vdb::rasterize(r.polycube);
-    r.decomposition = sweep::decompose(r.lattice, {});
-    r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition);
-    EXPECT_GT(r.pieces.exact.turnedElements, 0u);
-    EXPECT_EQ(r.pieces.exact.turnedAfterUntangling, 0u);
-    expectExact(r);
-  }
+  void mapAndExpectExact() { mapFoldedAndExpectExact(r); }
 };
 
 // A whole fan turned over: a face vertex thrown three times past its farthest neighbour. The
