@@ -1,3 +1,4 @@
+#include <polyfab/detail/rows.h>
 #include <polyfab/detail/union_find.h>
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
@@ -61,18 +62,14 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
   const int n = int(global.size());
   auto localOf = [&](int corner) { return local[std::size_t(cornerVertex[corner] - lo)]; };
 
-  // Corners bucketed by a local vertex (counting sort): key(c) in [0, n), value(c).
-  std::vector<int> start;
-  std::vector<std::pair<int, int>> items;
+  // Corners bucketed by a local vertex (counting sort), each bucket sorted: key(c) in [0, n),
+  // value(c).
+  polyfab::detail::Rows<std::pair<int, int>> items;
   auto bucket = [&](auto&& key, auto&& value) {
-    start.assign(std::size_t(n) + 1, 0);
-    for (int c = 0; c < int(cornerVertex.size()); ++c) ++start[std::size_t(key(c)) + 1];
-    for (int v = 0; v < n; ++v) start[v + 1] += start[v];
-    items.resize(cornerVertex.size());
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int c = 0; c < int(cornerVertex.size()); ++c)
-      items[std::size_t(fill[key(c)]++)] = value(c);
-    for (int v = 0; v < n; ++v) std::sort(items.begin() + start[v], items.begin() + start[v + 1]);
+    items.build(std::size_t(n), [&](auto&& put) {
+      for (int c = 0; c < int(cornerVertex.size()); ++c) put(key(c), value(c));
+    });
+    for (int v = 0; v < n; ++v) items.sortRow(v);
   };
 
   // Edges: the half-edge of each corner (to the next corner's vertex) under its smaller local
@@ -87,30 +84,34 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
          [&](int c) {
            return std::pair{std::max(localOf(c), localOf(next(c))), c};
          });
-  for (int u = 0; u < n; ++u)
-    for (int i = start[u]; i < start[u + 1];) {
-      int j = i;
-      while (j < start[u + 1] && items[j].first == items[i].first) ++j;
+  for (int u = 0; u < n; ++u) {
+    const auto row = items[u];
+    for (auto i = row.begin(); i != row.end();) {
+      auto j = i;
+      while (j != row.end() && j->first == i->first) ++j;
       ++check.edges;
-      const int count = j - i;
+      const auto count = j - i;
       if (count == 1) ++check.boundaryEdges;
       if (count > 2) ++check.nonManifoldEdges;
       if (count == 2) {
-        const int c0 = items[i].second, c1 = items[i + 1].second;
+        const int c0 = i->second, c1 = (i + 1)->second;
         if (cornerVertex[c0] == cornerVertex[c1]) ++check.misorientedEdges;
-        for (int vertex : {global[u], global[items[i].first]})
+        for (int vertex : {global[u], global[i->first]})
           corners.unite(cornerOf(c0, vertex), cornerOf(c1, vertex));
       }
       i = j;
     }
+  }
   // Non-manifold vertices: corners of one vertex in more than one group.
   bucket(localOf, [&](int c) { return std::pair{corners.find(c), 0}; });
-  for (int v = 0; v < n; ++v)
-    for (int i = start[v] + 1; i < start[v + 1]; ++i)
-      if (items[i].first != items[start[v]].first) {
+  for (int v = 0; v < n; ++v) {
+    const auto row = items[v];
+    for (const auto& item : row)
+      if (item.first != row.begin()->first) {
         ++check.nonManifoldVertices;
         break;
       }
+  }
 
   check.closed = check.boundaryEdges == 0 && check.nonManifoldEdges == 0;
   check.manifold = check.closed && check.nonManifoldVertices == 0;

@@ -1,5 +1,7 @@
 #include "orphans.h"
 
+#include <polyfab/detail/rows.h>
+
 #include <algorithm>
 #include <map>
 
@@ -10,15 +12,11 @@ namespace {
 // The fragments around each vertex (only the vertices of the fragments asked about).
 class FragmentsAround {
  public:
-  FragmentsAround(const std::vector<ClipFragment>& frags, std::size_t vertexCount)
-      : mFrags(frags), mFirst(vertexCount + 1, 0) {
-    for (const ClipFragment& f : frags)
-      for (int v : f.polygon) ++mFirst[v + 1];
-    for (std::size_t v = 0; v < vertexCount; ++v) mFirst[v + 1] += mFirst[v];
-    mIds.resize(mFirst.back());
-    std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
-    for (std::size_t f = 0; f < frags.size(); ++f)
-      for (int v : frags[f].polygon) mIds[fill[v]++] = int(f);
+  FragmentsAround(const std::vector<ClipFragment>& frags, std::size_t vertexCount) : mFrags(frags) {
+    mAround.build(vertexCount, [&](auto&& put) {
+      for (std::size_t f = 0; f < frags.size(); ++f)
+        for (int v : frags[f].polygon) put(v, int(f));
+    });
   }
 
   /// Calls visit(g, u, v) for every other fragment g with the edge u-v of fragment f.
@@ -27,10 +25,8 @@ class FragmentsAround {
     const auto& poly = mFrags[f].polygon;
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const int u = poly[k], v = poly[(k + 1) % poly.size()];
-      for (int i = mFirst[u]; i < mFirst[u + 1]; ++i) {
-        const int g = mIds[i];
+      for (int g : mAround[u])
         if (g != f && hasEdge(mFrags[g].polygon, u, v)) visit(g, u, v);
-      }
     }
   }
 
@@ -44,7 +40,7 @@ class FragmentsAround {
   }
 
   const std::vector<ClipFragment>& mFrags;
-  std::vector<int> mFirst, mIds;
+  polyfab::detail::Rows<int> mAround;
 };
 
 }  // namespace

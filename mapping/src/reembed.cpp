@@ -1,5 +1,6 @@
 #include "reembed.h"
 
+#include <polyfab/detail/rows.h>
 #include <polyfab/detail/union_find.h>
 
 #include <Eigen/Geometry>
@@ -47,23 +48,17 @@ class Surface {
   /// The incidence tables (built only once some triangle is turned).
   void connect() {
     const auto& T = mPolycube.triangles;
-    mFirst.assign(mPolycube.points.size() + 1, 0);
-    for (const auto& tri : T)
-      for (int v : tri) ++mFirst[v + 1];
-    for (std::size_t v = 0; v < mPolycube.points.size(); ++v) mFirst[v + 1] += mFirst[v];
-    mIncident.resize(3 * T.size());
-    std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
-    for (std::size_t t = 0; t < T.size(); ++t)
-      for (int v : T[t]) mIncident[fill[v]++] = int(t);
+    mAround.build(mPolycube.points.size(), [&](auto&& put) {
+      for (std::size_t t = 0; t < T.size(); ++t)
+        for (int v : T[t]) put(v, int(t));
+    });
     // Each edge once, from its lower-numbered triangle; only edges of exactly two triangles.
     for (std::size_t t = 0; t < T.size(); ++t)
       for (int k = 0; k < 3; ++k) {
         const int u = T[t][k], v = T[t][(k + 1) % 3];
         int other = -1, count = 0;
-        for (int i = mFirst[u]; i < mFirst[u + 1]; ++i) {
-          const int s = mIncident[i];
+        for (int s : mAround[u])
           if (s != int(t) && (T[s][0] == v || T[s][1] == v || T[s][2] == v)) other = s, ++count;
-        }
         if (count == 1 && other > int(t)) mEdges.push_back({key(u, v), int(t), other});
       }
   }
@@ -84,7 +79,7 @@ class Surface {
   std::vector<int> mAxis;  // per triangle: its plane's axis, -1 when in no chart
   std::vector<int> mWant;
   std::vector<std::array<bool, 3>> mFixed;
-  std::vector<int> mFirst, mIncident;  // triangles of vertex v: mIncident[mFirst[v] .. mFirst[v+1])
+  polyfab::detail::Rows<int> mAround;  // triangles of each vertex
   std::vector<Edge> mEdges;            // edges of exactly two triangles
 };
 
@@ -95,19 +90,18 @@ int freeAxes(const std::array<bool, 3>& fixed) { return !fixed[0] + !fixed[1] + 
 std::size_t respaceChains(const Surface& s, const std::vector<Vector3d>& model,
                           std::vector<Vector3d>& P) {
   const std::size_t n = P.size();
-  std::vector<std::pair<int, int>> links;  // crease edges, both ways, sorted: (vertex, other)
-  for (const auto& e : s.mEdges) {
-    const int a0 = s.mAxis[e.t0], a1 = s.mAxis[e.t1];
-    if (a0 < 0 || a1 < 0 || a0 == a1) continue;
-    links.push_back({e.u(), e.v()});
-    links.push_back({e.v(), e.u()});
-  }
-  std::sort(links.begin(), links.end());
-  std::vector<int> first(n + 1, 0);
-  for (const auto& l : links) ++first[l.first + 1];
-  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
-  auto degree = [&](int v) { return first[v + 1] - first[v]; };
-  auto creaseAt = [&](int v, int i) { return links[first[v] + i].second; };
+  polyfab::detail::Rows<int> crease;  // per vertex, its neighbours across crease edges, sorted
+  crease.build(n, [&](auto&& put) {
+    for (const auto& e : s.mEdges) {
+      const int a0 = s.mAxis[e.t0], a1 = s.mAxis[e.t1];
+      if (a0 < 0 || a1 < 0 || a0 == a1) continue;
+      put(e.u(), e.v());
+      put(e.v(), e.u());
+    }
+  });
+  crease.makeUnique();
+  auto degree = [&](int v) { return int(crease[v].size()); };
+  auto creaseAt = [&](int v, int i) { return crease[v].begin()[i]; };
   auto end = [&](int v) { return degree(v) != 2 || freeAxes(s.mFixed[v]) != 1; };
   std::vector<std::uint8_t> walked(n, 0);
   std::size_t respaced = 0;
@@ -170,8 +164,8 @@ void tutte(const Surface& s, int axis, const std::vector<int>& free, std::vector
   for (std::size_t i = 0; i < free.size(); ++i) {
     const int v = free[i];
     nb.clear();
-    for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k)
-      for (int u : T[s.mIncident[k]])
+    for (int t : s.mAround[v])
+      for (int u : T[t])
         if (u != v) nb.push_back(u);
     std::sort(nb.begin(), nb.end());
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
@@ -212,8 +206,8 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
   // A vertex the chart may move: on its plane only, every triangle of it in the chart.
   auto movable = [&](int v, int root) {
     if (freeAxes(s.mFixed[v]) != 2) return false;
-    for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k)
-      if (code[s.mIncident[k]] < 0 || charts.find(s.mIncident[k]) != root) return false;
+    for (int t : s.mAround[v])
+      if (code[t] < 0 || charts.find(t) != root) return false;
     return true;
   };
   // Turned triangles among those the free vertices touch.
@@ -222,8 +216,7 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
     std::size_t count = 0;
     std::vector<int> touched;
     for (int v : free)
-      for (int k = s.mFirst[v]; k < s.mFirst[v + 1]; ++k) {
-        const int t = s.mIncident[k];
+      for (int t : s.mAround[v]) {
         if (seen[t]) continue;
         seen[t] = 1;
         touched.push_back(t);
@@ -248,8 +241,7 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
       for (int r = 0; r < rings; ++r) {
         const std::size_t size = ring.size();
         for (std::size_t i = 0; i < size; ++i)
-          for (int k = s.mFirst[ring[i]]; k < s.mFirst[ring[i] + 1]; ++k) {
-            const int t = s.mIncident[k];
+          for (int t : s.mAround[ring[i]]) {
             if (code[t] < 0 || charts.find(t) != root) continue;
             for (int u : T[t])
               if (!inPatch[u]) inPatch[u] = 1, ring.push_back(u);

@@ -4,6 +4,7 @@
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
+#include <polyfab/detail/rows.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -65,49 +66,6 @@ double measure(const Element& e, const std::vector<Vector3d>& P) {
 // coarser than the polycube's own cells (cherchi2016 asm at R = 64: 20 k turned tets) would
 // otherwise take a minute; the relaxation and the centroid moves still run.
 constexpr std::size_t kMaxPrograms = 4096;
-
-// Rows of items per vertex in one array (compressed rows), built by counting.
-template <class T>
-class Rows {
- public:
-  struct Row {
-    const T *b, *e;
-    const T* begin() const { return b; }
-    const T* end() const { return e; }
-    std::size_t size() const { return std::size_t(e - b); }
-    bool empty() const { return b == e; }
-  };
-  Row operator[](int v) const { return {mItems.data() + mFirst[v], mItems.data() + mFirst[v + 1]}; }
-
-  /// Rows of @a n vertices from (vertex, item) pairs given twice to @a each: once to count,
-  /// once to fill.
-  template <class Each>
-  void build(std::size_t n, Each&& each) {
-    mFirst.assign(n + 1, 0);
-    each([&](int v, const T&) { ++mFirst[v + 1]; });
-    for (std::size_t v = 0; v < n; ++v) mFirst[v + 1] += mFirst[v];
-    mItems.resize(mFirst.back());
-    std::vector<int> fill(mFirst.begin(), mFirst.end() - 1);
-    each([&](int v, const T& item) { mItems[fill[v]++] = item; });
-  }
-  /// Sorts each row and drops repeats.
-  void makeUnique() {
-    std::size_t out = 0;
-    for (std::size_t v = 0; v + 1 < mFirst.size(); ++v) {
-      auto b = mItems.begin() + mFirst[v], e = mItems.begin() + mFirst[v + 1];
-      std::sort(b, e);
-      e = std::unique(b, e);
-      mFirst[v] = int(out);
-      for (auto it = b; it != e; ++it) mItems[out++] = *it;
-    }
-    mFirst.back() = int(out);
-    mItems.resize(out);
-  }
-
- private:
-  std::vector<int> mFirst{0};
-  std::vector<T> mItems;
-};
 
 class Untangler {
  public:
@@ -281,11 +239,11 @@ class Untangler {
 
   std::vector<Vector3d> mPoints;
   std::vector<std::array<bool, 3>> mFree;
-  Rows<std::pair<int, int>> mIncident;  // (element, slot)
+  polyfab::detail::Rows<std::pair<int, int>> mIncident;  // (element, slot)
   std::vector<Element> mElements;
-  std::size_t mPrograms = 0;          // linear programs left to solve (about 1 ms each)
-  std::vector<std::uint8_t> mTurned;  // per element: not facing its way at mPoints
-  Rows<int> mNeighbours;              // through edges of triangles and tets
+  std::size_t mPrograms = 0;               // linear programs left to solve (about 1 ms each)
+  std::vector<std::uint8_t> mTurned;       // per element: not facing its way at mPoints
+  polyfab::detail::Rows<int> mNeighbours;  // through edges of triangles and tets
 };
 
 // The centroid of v's neighbours (free coordinates only): taken when it turns more of v's

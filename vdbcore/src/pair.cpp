@@ -1,3 +1,4 @@
+#include <polyfab/detail/rows.h>
 #include <polyfab/detail/union_find.h>
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
@@ -99,12 +100,11 @@ std::string vertexName(int v, const std::vector<int>& copies, std::size_t fileCo
 }
 
 // The first edge of one vertex's half-edges (2 x other vertex + (uses it as a < b)) that is not
-// used once each way: {other vertex, forward uses, backward uses}, or {-1, 0, 0}. Sorts them.
-std::array<int, 3> firstBadEdge(std::int64_t* first, std::int64_t* last) {
-  std::sort(first, last);
-  for (std::int64_t* it = first; it != last;) {
+// used once each way: {other vertex, forward uses, backward uses}, or {-1, 0, 0}; sorted.
+std::array<int, 3> firstBadEdge(const std::int64_t* first, const std::int64_t* last) {
+  for (const std::int64_t* it = first; it != last;) {
     int uses[2] = {0, 0};
-    std::int64_t* end = it;
+    const std::int64_t* end = it;
     for (; end != last && *end / 2 == *it / 2; ++end) ++uses[*end % 2];
     if (uses[1] != 1 || uses[0] != 1) return {int(*it / 2), uses[1], uses[0]};
     it = end;
@@ -122,27 +122,22 @@ void checkClosedManifold(const std::vector<std::array<int, 3>>& tris, const std:
   // each bucket sorted and scanned in vertex order, so the first bad edge is the smallest.
   int n = 0;
   for (const auto& t : tris) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
-  std::vector<std::size_t> start(std::size_t(n) + 1, 0);
-  for (const auto& t : tris)
-    for (int i = 0; i < 3; ++i)
-      if (t[i] != t[(i + 1) % 3]) ++start[std::size_t(std::min(t[i], t[(i + 1) % 3])) + 1];
-  for (std::size_t v = 0; v < std::size_t(n); ++v) start[v + 1] += start[v];
-  std::vector<std::int64_t> half(start.back());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  detail::Rows<std::int64_t> half;
+  half.build(std::size_t(n), [&](auto&& put) {
     for (const auto& t : tris)
       for (int i = 0; i < 3; ++i) {
         const int a = t[i], b = t[(i + 1) % 3];
-        if (a != b)
-          half[fill[std::size_t(std::min(a, b))]++] = 2 * std::int64_t(std::max(a, b)) + (a < b);
+        if (a != b) put(std::size_t(std::min(a, b)), 2 * std::int64_t(std::max(a, b)) + (a < b));
       }
-  }
+  });
   // Per vertex: its first bad edge's larger vertex and face uses (forward, backward); -1: none.
   std::vector<std::array<int, 3>> bad(std::size_t(n), {-1, 0, 0});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, std::size_t(n), 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t v = range.begin(); v < range.end(); ++v)
-                        bad[v] = firstBadEdge(half.data() + start[v], half.data() + start[v + 1]);
+                      for (std::size_t v = range.begin(); v < range.end(); ++v) {
+                        half.sortRow(v);
+                        bad[v] = firstBadEdge(half[v].begin(), half[v].end());
+                      }
                     });
   for (std::size_t v = 0; v < bad.size(); ++v) {
     const auto [b, forward, backward] = bad[v];

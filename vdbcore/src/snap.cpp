@@ -1,3 +1,4 @@
+#include <polyfab/detail/rows.h>
 #include <polyfab/detail/union_find.h>
 #include <polyfab/io/error.h>
 #include <polyfab/vdbcore/snap.h>
@@ -75,37 +76,32 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
   // face the same way (a hash map of edges, then one sort of every half-edge, was most of
   // snapping's time).
   const std::size_t vertices = P.size();
-  std::vector<std::size_t> start(vertices + 1, 0);
-  for (std::size_t t = 0; t < n; ++t)
-    if (dir[t] >= 0)
-      for (int i = 0; i < 3; ++i) ++start[std::size_t(std::min(T[t][i], T[t][(i + 1) % 3])) + 1];
-  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
-  std::vector<std::pair<int, int>> halfEdges(start.back());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  detail::Rows<std::pair<int, int>> halfEdges;
+  halfEdges.build(vertices, [&](auto&& put) {
     for (std::size_t t = 0; t < n; ++t)
       if (dir[t] >= 0)
         for (int i = 0; i < 3; ++i) {
           const auto [a, b] = std::minmax(T[t][i], T[t][(i + 1) % 3]);
-          halfEdges[fill[std::size_t(a)]++] = {b, int(t)};
+          put(std::size_t(a), std::pair{b, int(t)});
         }
-  }
+  });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t v = range.begin(); v < range.end(); ++v)
-                        std::sort(halfEdges.begin() + std::ptrdiff_t(start[v]),
-                                  halfEdges.begin() + std::ptrdiff_t(start[v + 1]));
+                        halfEdges.sortRow(v);
                     });
   detail::UnionFind connected(n);
-  for (std::size_t v = 0; v < vertices; ++v)
-    for (std::size_t i = start[v]; i < start[v + 1];) {
-      std::size_t end = i + 1;
-      const int owner = halfEdges[i].second;
-      for (; end < start[v + 1] && halfEdges[end].first == halfEdges[i].first; ++end)
-        if (dir[std::size_t(halfEdges[end].second)] == dir[std::size_t(owner)])
-          connected.unite(owner, halfEdges[end].second);
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const auto row = halfEdges[v];
+    for (auto i = row.begin(); i != row.end();) {
+      auto end = i + 1;
+      const int owner = i->second;
+      for (; end != row.end() && end->first == i->first; ++end)
+        if (dir[std::size_t(end->second)] == dir[std::size_t(owner)])
+          connected.unite(owner, end->second);
       i = end;
     }
+  }
   std::vector<Chart> charts;
   std::vector<int> rootChart(n, -1);
   triangleChart.assign(n, -1);
