@@ -142,16 +142,26 @@ std::uintmax_t folderBytes(const fs::path& dir) {
   return bytes;
 }
 
-void endToEnd(benchmark::State& state, const std::string& name, int levels, int r,
-              mapping::SkinMode skin) {
-  const SurfacePair& in = surfacePair(name, levels);
-  if (!in.missing.empty()) {
-    state.SkipWithError(in.missing.c_str());
-    return;
-  }
+// Skips the benchmark, saying why, when its input is absent (@a missing says which).
+bool skipped(benchmark::State& state, const std::string& missing) {
+  if (missing.empty()) return false;
+  state.SkipWithError(missing.c_str());
+  return true;
+}
+
+// Facade options of the end-to-end and fidelity runs: lattice resolution @a r, skin mode.
+Options runOptions(int r, mapping::SkinMode skin) {
   Options options;
   options.lattice.resolution = r;
   options.mapping.skin = skin;
+  return options;
+}
+
+void endToEnd(benchmark::State& state, const std::string& name, int levels, int r,
+              mapping::SkinMode skin) {
+  const SurfacePair& in = surfacePair(name, levels);
+  if (skipped(state, in.missing)) return;
+  const Options options = runOptions(r, skin);
   OutputOptions output;
   output.timings = false;
   const fs::path out = fs::temp_directory_path() / "polyfab_bench_exact_out";
@@ -289,13 +299,8 @@ double oneSided(const std::vector<Eigen::Vector3d>& from,
 //   relative to the model's bounding-box diagonal (counters skin_to_model, model_to_skin).
 void fidelity(benchmark::State& state, const std::string& name, int r, mapping::SkinMode skin) {
   const Input& in = input(name);
-  if (!in.missing.empty()) {
-    state.SkipWithError(in.missing.c_str());
-    return;
-  }
-  Options options;
-  options.lattice.resolution = r;
-  options.mapping.skin = skin;
+  if (skipped(state, in.missing)) return;
+  const Options options = runOptions(r, skin);
   Result result;
   for (auto _ : state) result = decompose(in.pair, options);
   std::vector<Eigen::Vector3d> skinPoints;
