@@ -320,6 +320,16 @@ struct Exact {
     }
   }
 
+  // Whether removing one node from @a s leaves a set judged not to fit.
+  static bool hasUnfitSubset(std::uint32_t s,
+                             const std::unordered_map<std::uint32_t, ClusterVerdict>& verdicts) {
+    for (std::uint32_t rest = s; rest; rest &= rest - 1) {
+      const auto it = verdicts.find(s & ~(rest & -rest));
+      if (it != verdicts.end() && !it->second.fits) return true;
+    }
+    return false;
+  }
+
   // The verdicts of every set that growing {v} within @a open one neighbour at a time while it
   // fits reaches: level by level, each level's sets tested concurrently (the test is a pure
   // function of the set, so the verdicts do not depend on the threads).
@@ -329,9 +339,15 @@ struct Exact {
     std::vector<std::uint8_t> queued(std::size_t(1) << nodes.size(), 0);
     queued[1u << v] = 1;
     while (!level.empty()) {
+      // A set with a subset that does not fit does not fit either (fits is monotone): only the
+      // others are tested.
       std::vector<ClusterVerdict> judged(level.size());
-      tbb::parallel_for(std::size_t(0), level.size(),
-                        [&](std::size_t i) { judged[i] = judge(test, members(level[i])); });
+      std::vector<std::size_t> tested;
+      for (std::size_t i = 0; i < level.size(); ++i)
+        if (!hasUnfitSubset(level[i], verdicts)) tested.push_back(i);
+      tbb::parallel_for(std::size_t(0), tested.size(), [&](std::size_t k) {
+        judged[tested[k]] = judge(test, members(level[tested[k]]));
+      });
       std::vector<std::uint32_t> next;
       for (std::size_t i = 0; i < level.size(); ++i) {
         verdicts.emplace(level[i], judged[i]);
@@ -397,8 +413,11 @@ struct Exact {
       bound = current.size() +
               std::max<std::size_t>(1, std::size_t(std::ceil(rest / options.capacity - 1e-9)));
     if (bound > best.clusters.size()) return;
-    if (bound == best.clusters.size() && !nearlyLess(cost, best.cost) &&
-        (nearlyLess(best.cost, cost) || !nearlyLess(cut, best.cutArea)))
+    // Every completion costs at least this (the rest's clusters at least its volume) and cuts at
+    // least as much: if that cannot beat the best, neither can any completion.
+    const double least = cost + (options.costCoversVolume ? rest * (1 - 1e-9) : 0);
+    if (bound == best.clusters.size() && !nearlyLess(least, best.cost) &&
+        (nearlyLess(best.cost, least) || !nearlyLess(cut, best.cutArea)))
       return;
     const int v = __builtin_ctz(open);
     for (const auto& [set, verdict] : clustersFrom(v, open)) {

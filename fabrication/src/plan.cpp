@@ -397,6 +397,7 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   } else {
     MergeOptions search = options.search;
     search.capacity = plan.usable.prod();
+    search.costCoversVolume = true;  // the cost is a box around the cluster
     partition = mergeClusters(graph, groupTest, search);
   }
   plan.exact = partition.exact;

@@ -67,6 +67,50 @@ TEST(Merge, ExactEqualsBruteForceOnRandomGraphs) {
   EXPECT_GT(proven, 30);  // the test graphs do merge
 }
 
+// Costs like the plan's (a box around the cluster: its volume plus some waste that depends on
+// the set), so that many partitions come close: with costCoversVolume, and with the sets that
+// contain an unfit set left untested, the search must find the brute-force optimum with fewer
+// tests.
+TEST(Merge, ExactBoundsKeepTheOptimumWithFewerTests) {
+  std::mt19937 rng(777);
+  long calls[2] = {0, 0};
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 5 + trial % 6;  // 5..10 nodes
+    const fab::MergeGraph g = randomGraph(rng, n, n / 2);
+    const double capacity = 10 + trial % 12;
+    const int span = 3 + trial % 5;
+    long counted = 0;
+    const fab::ClusterTest test = [&](const std::vector<int>& nodes) {
+      ++counted;
+      double v = 0;
+      unsigned hash = 2166136261u;
+      for (int x : nodes) {
+        v += g.volume[x];
+        hash = (hash ^ unsigned(x + 1)) * 16777619u;
+      }
+      const bool fits = v <= capacity && nodes.back() - nodes.front() <= span;
+      return fab::ClusterVerdict{fits, fits, v + double(hash % 4) / 2};
+    };
+    const fab::Partition brute = fab::mergeBruteForce(g, test);
+    std::vector<std::vector<int>> singles;
+    for (int i = 0; i < n; ++i) singles.push_back({i});
+    for (bool bound : {false, true}) {
+      fab::MergeOptions options;
+      options.capacity = capacity;
+      options.costCoversVolume = bound;
+      counted = 0;
+      const fab::Partition exact =
+          fab::mergeExact(g, test, fab::makePartition(g, test, singles), options);
+      calls[bound] += counted;
+      ASSERT_TRUE(exact.exact);
+      EXPECT_EQ(exact.clusters.size(), brute.clusters.size()) << "trial " << trial;
+      EXPECT_NEAR(exact.cost, brute.cost, 1e-9) << "trial " << trial << " bound " << bound;
+      EXPECT_NEAR(exact.cutArea, brute.cutArea, 1e-9) << "trial " << trial << " bound " << bound;
+    }
+  }
+  EXPECT_LT(calls[1], calls[0]);  // the volume bound does prune
+}
+
 TEST(Merge, GreedyPartitionIsValidOnALargeGraph) {
   std::mt19937 rng(7);
   const fab::MergeGraph g = randomGraph(rng, 200, 200);

@@ -49,6 +49,10 @@ struct MergeOptions {
   int exactLimit = 16;         ///< graphs (components) up to this size get mergeExact()
   long exactBudget = 2000000;  ///< search nodes before mergeExact() gives up
   double capacity = 0;         ///< max cluster volume (0 = unknown): the count bound
+  /// Every cluster's cost is at least the sum of its nodes' volumes (the plan: a piece's box
+  /// holds the piece), so the rest of a partial partition costs at least the rest's volume: a
+  /// bound that lets mergeExact() drop partial partitions that cannot beat the best one.
+  bool costCoversVolume = false;
 };
 
 /// @brief Recompute cost and cut area of @a clusters and order them canonically.
@@ -64,7 +68,9 @@ Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test);
 
 /// @brief Branch and bound over connected clusters containing the lowest unassigned node, started
 ///        from @a start (an upper bound, e.g. mergeGreedy()); bounds: clusters so far plus the
-///        remaining volume over @c capacity, and the costs and cut so far.
+///        remaining volume over @c capacity, and the costs (plus, with @c costCoversVolume, the
+///        remaining volume) and cut so far. A set with a subset one node smaller that does not
+///        fit is not tested (fits is monotone).
 /// @return the optimum with exact = true, or the best found with exact = false when the budget
 ///         ran out
 Partition mergeExact(const MergeGraph& graph, const ClusterTest& test, const Partition& start,
