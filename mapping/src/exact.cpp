@@ -105,30 +105,26 @@ Vector3d centroid(const std::vector<int>& polygon, const std::vector<ClipVertex>
 }
 
 // Inward direction of a boundary triangle: axis and sign of its outward normal (sign 0 when
-// the triangle has no area). A charted triangle faces its chart's way (the pair's own polycube
-// normal), also where snapping turned it over or flattened it: the model triangle it maps to
-// is real surface, inside on that side.
-std::pair<int, int> outwardAxis(const vdbcore::MeshPair& pair,
-                                const vdbcore::SnappedPolycube& polycube,
+// the triangle has no area). A charted triangle faces its sheet's way (the sign of its plane's
+// signed area around it in the pair's own polycube), also where snapping turned it over or
+// flattened it, or the input folded it: the model triangle it maps to is real surface, inside
+// on that side.
+std::pair<int, int> outwardAxis(const vdbcore::SnappedPolycube& polycube,
                                 const std::vector<Vector3d>& points, int t) {
+  if (polycube.trianglePlane[t] >= 0)  // its sheet's side, also where the input is folded
+    return {vdbcore::facePlaneAxis(polycube.trianglePlane[t]), polycube.triangleSide[t]};
   const auto& tri = polycube.triangles[t];
-  const bool charted = polycube.trianglePlane[t] >= 0;
-  const std::vector<Vector3d>& P = charted ? pair.polycubePoints : points;
-  const Vector3d n = (P[tri[1]] - P[tri[0]]).cross(P[tri[2]] - P[tri[0]]);
+  const Vector3d n = (points[tri[1]] - points[tri[0]]).cross(points[tri[2]] - points[tri[0]]);
   int axis = 0;
-  if (charted) {
-    axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
-  } else {
-    n.cwiseAbs().maxCoeff(&axis);
-  }
+  n.cwiseAbs().maxCoeff(&axis);
   return {axis, (n[axis] > 0) - (n[axis] < 0)};
 }
 
 // The piece of the cell just inside the surface at a skin fragment (-1 when it is outside).
 int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
-              const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
-              const std::vector<Vector3d>& points, const CellPieces& cells) {
-  const auto [axis, side] = outwardAxis(pair, polycube, points, f.element);
+              const vdbcore::SnappedPolycube& polycube, const std::vector<Vector3d>& points,
+              const CellPieces& cells) {
+  const auto [axis, side] = outwardAxis(polycube, points, f.element);
   const Vector3d c = centroid(f.polygon, vertices);
   Eigen::Vector3i cell;
   for (int a = 0; a < 3; ++a) cell[a] = cells.cellAt(a, c[a]);
@@ -198,7 +194,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   std::vector<int> skinPieces(frags.size());
   tbb::parallel_for(std::size_t(0), frags.size(), [&](std::size_t f) {
     skinPieces[f] =
-        skinPiece(frags[f], clipper.vertices(), pair, polycube, untangled.points, cells);
+        skinPiece(frags[f], clipper.vertices(), polycube, untangled.points, cells);
   });
   const detail::OrphanCounts orphans = detail::labelOrphans(
       frags, clipper.vertices(), planes,

@@ -21,19 +21,17 @@ using Eigen::Vector3d;
 // must face.
 class Surface {
  public:
-  Surface(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
+  explicit Surface(const vdbcore::SnappedPolycube& polycube)
       : mPolycube(polycube),
         mAxis(polycube.triangles.size(), -1),
         mWant(polycube.triangles.size(), 0),
         mFixed(polycube.points.size(), {{false, false, false}}) {
-    const auto& O = pair.polycubePoints;
     for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
       if (polycube.trianglePlane[t] < 0) continue;
-      const auto& tri = polycube.triangles[t];
       const int a = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
       mAxis[t] = a;
-      mWant[t] = (O[tri[1]] - O[tri[0]]).cross(O[tri[2]] - O[tri[0]])[a] < 0 ? -1 : 1;
-      for (int v : tri) mFixed[v][a] = true;
+      mWant[t] = polycube.triangleSide[t];
+      for (int v : polycube.triangles[t]) mFixed[v][a] = true;
     }
   }
 
@@ -281,7 +279,7 @@ std::size_t reembedCharts(const Surface& s, std::vector<Vector3d>& P) {
 ReembedStats reembedFolds(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                           std::vector<Vector3d>& points) {
   ReembedStats stats;
-  Surface surface(pair, polycube);
+  Surface surface(polycube);
   bool any = false;
   for (std::size_t t = 0; t < polycube.triangles.size() && !any; ++t)
     any = surface.turned(int(t), points);

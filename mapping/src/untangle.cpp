@@ -71,15 +71,13 @@ class Untangler {
  public:
   Untangler(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
       : mPoints(polycube.points), mFree(polycube.points.size(), {{true, true, true}}) {
-    const auto& O = pair.polycubePoints;
     for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
       const auto& tri = polycube.triangles[t];
       if (polycube.trianglePlane[t] < 0) continue;
       Element e;
       e.n = 3;
       e.axis = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
-      const Vector3d on = (O[tri[1]] - O[tri[0]]).cross(O[tri[2]] - O[tri[0]]);
-      e.want = on[e.axis] < 0 ? -1 : 1;
+      e.want = polycube.triangleSide[t];  // its sheet's way: folds in the input count as turned
       e.v = {tri[0], tri[1], tri[2], -1};
       mElements.push_back(e);
     }

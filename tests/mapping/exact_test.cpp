@@ -470,6 +470,22 @@ struct Folded {
       }
   }
   void mapAndExpectExact() { mapFoldedAndExpectExact(r); }
+  // The first vertex inside a face with at least 5 neighbours, and the move within its plane
+  // that throws it three times past its farthest neighbour (a whole fan turns over).
+  std::pair<int, Vector3d> faceVertexThrow() const {
+    const auto& P = r.polycube.points;
+    int moved = -1;
+    for (std::size_t v = 0; v < P.size() && moved < 0; ++v)
+      if (planes[v].size() == 1 && ring[v].size() >= 5) moved = int(v);
+    if (moved < 0) return {-1, Vector3d::Zero()};
+    const int axis = vdb::facePlaneAxis(*planes[moved].begin());
+    int far = *ring[moved].begin();
+    for (int u : ring[moved])
+      if ((P[u] - P[moved]).norm() > (P[far] - P[moved]).norm()) far = u;
+    Vector3d shift = 3.0 * (P[far] - P[moved]);
+    shift[axis] = 0;
+    return {moved, shift};
+  }
 };
 
 // A whole fan turned over: a face vertex thrown three times past its farthest neighbour. The
@@ -477,23 +493,38 @@ struct Folded {
 TEST(ExactReembed, FoldedChartFanIsReembedded) {
   Folded f(5);
   auto& P = f.r.polycube.points;
-  int moved = -1;
-  for (std::size_t v = 0; v < P.size() && moved < 0; ++v)
-    if (f.planes[v].size() == 1 && f.ring[v].size() >= 5) moved = int(v);
+  const auto [moved, shift] = f.faceVertexThrow();
   ASSERT_GE(moved, 0);
-  const int axis = vdb::facePlaneAxis(*f.planes[moved].begin());
-  int far = *f.ring[moved].begin();
-  for (int u : f.ring[moved])
-    if ((P[u] - P[moved]).norm() > (P[far] - P[moved]).norm()) far = u;
-  Vector3d target = P[moved] + 3.0 * (P[far] - P[moved]);
-  target[axis] = P[moved][axis];
-  P[moved] = target;
+  P[moved] += shift;
   ASSERT_GT(f.turned(P), 1u);
   std::vector<Vector3d> points = P;
   const auto stats = mapping::detail::reembedFolds(f.r.pair, f.r.polycube, points);
   EXPECT_EQ(f.turned(points), 0u);
   EXPECT_GE(stats.patches, 1u);
   f.expectOnPlanes(P, points);
+  f.mapAndExpectExact();
+}
+
+// The pair's own polycube folded within a face (huang2014's kitty is, next to a reflex corner):
+// the same throw made in the input. Snapping gives the folded triangles their face's side (the
+// sign of its signed area), not their own, so the mapping sees them turned and re-embeds them,
+// and the pieces close.
+TEST(ExactReembed, FoldedInputChartFacesItsSheetsWay) {
+  Folded f(5);
+  ASSERT_EQ(f.r.polycube.foldedTriangles, 0u);
+  const std::vector<int> sides = f.r.polycube.triangleSide;
+  const auto [moved, shift] = f.faceVertexThrow();
+  ASSERT_GE(moved, 0);
+  f.r.pair.polycubePoints[moved] += shift / f.r.polycube.scale;
+  f.r.polycube = vdb::snapPolycube(f.r.pair, [] {
+    vdb::SnapOptions so;
+    so.scale = 1;
+    return so;
+  }());
+  EXPECT_GT(f.r.polycube.foldedTriangles, 1u);
+  EXPECT_EQ(f.r.polycube.triangleSide, sides);  // every triangle faces its face's way
+  ASSERT_FALSE(f.r.polycube.warnings.empty());
+  EXPECT_NE(f.r.polycube.warnings.back().find("folded"), std::string::npos);
   f.mapAndExpectExact();
 }
 

@@ -44,9 +44,11 @@ struct Unaligned {
   double worstArea = 0;
 };
 
-// Charts: connected triangles (through shared edges) with the same dominant normal axis and sign.
+// Charts: connected triangles (through shared edges) with the same dominant normal axis and
+// sign. @a opposed gets the pairs of triangles sharing an edge that lie along the same axis but
+// face opposite ways (the input folded over itself, if they lie on one plane).
 std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleChart,
-                               Unaligned& unaligned) {
+                               Unaligned& unaligned, std::vector<std::pair<int, int>>& opposed) {
   const auto& P = pair.polycubePoints;
   const auto& T = pair.boundary;
   const std::size_t n = T.size();
@@ -96,9 +98,11 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
     for (auto i = row.begin(); i != row.end();) {
       auto end = i + 1;
       const int owner = i->second;
-      for (; end != row.end() && end->first == i->first; ++end)
-        if (dir[std::size_t(end->second)] == dir[std::size_t(owner)])
-          connected.unite(owner, end->second);
+      for (; end != row.end() && end->first == i->first; ++end) {
+        const int d = dir[std::size_t(end->second)], o = dir[std::size_t(owner)];
+        if (d == o) connected.unite(owner, end->second);
+        else if (d / 2 == o / 2) opposed.emplace_back(owner, end->second);
+      }
       i = end;
     }
   }
@@ -454,6 +458,40 @@ void moveVertices(const MeshPair& pair, const std::vector<Chart>& charts,
   }
 }
 
+/// Each triangle's outward side: the sign of the signed area of its sheet (its plane's charts
+/// joined across edges where they face opposite ways), and the triangles folded against it.
+void chartSides(const MeshPair& pair, const std::vector<Chart>& charts,
+                const std::vector<int>& triangleChart,
+                const std::vector<std::pair<int, int>>& opposed, SnappedPolycube& out) {
+  detail::UnionFind sheets(charts.size());
+  for (const auto& [a, b] : opposed)
+    if (out.trianglePlane[a] >= 0 && out.trianglePlane[a] == out.trianglePlane[b])
+      sheets.unite(triangleChart[a], triangleChart[b]);
+  std::vector<double> signedArea(charts.size(), 0);
+  for (std::size_t c = 0; c < charts.size(); ++c)
+    signedArea[sheets.find(int(c))] += charts[c].sign * charts[c].area;
+  const auto& P = pair.polycubePoints;
+  out.triangleSide.assign(out.triangles.size(), 0);
+  for (std::size_t t = 0; t < out.triangles.size(); ++t) {
+    const int c = triangleChart[t];
+    if (c < 0) continue;
+    const double sheet = signedArea[sheets.find(c)];
+    const int side = sheet > 0 ? 1 : sheet < 0 ? -1 : charts[c].sign;
+    out.triangleSide[t] = side;
+    if (side != charts[c].sign) {
+      const auto& f = out.triangles[t];
+      ++out.foldedTriangles;
+      out.foldedArea += 0.5 * (P[f[1]] - P[f[0]]).cross(P[f[2]] - P[f[0]]).norm();
+    }
+  }
+  if (out.foldedTriangles > 0)
+    out.warnings.push_back(std::to_string(out.foldedTriangles) +
+                           " polycube triangles face against the triangles around them on their "
+                           "plane (the input polycube is folded there, area " +
+                           num(out.foldedArea) +
+                           " polycube units); they count as facing their plane's way");
+}
+
 }  // namespace
 
 SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
@@ -466,7 +504,8 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   out.triangles = pair.boundary;
   std::vector<int> triangleChart;
   Unaligned unaligned;
-  std::vector<Chart> charts = buildCharts(pair, triangleChart, unaligned);
+  std::vector<std::pair<int, int>> opposed;
+  std::vector<Chart> charts = buildCharts(pair, triangleChart, unaligned, opposed);
   out.charts = int(charts.size());
   out.unalignedTriangles = unaligned.count;
   out.unalignedArea = unaligned.area;
@@ -499,6 +538,7 @@ SnappedPolycube snapPolycube(const MeshPair& pair, const SnapOptions& options) {
   checkConflicts(pair, options, clusters, lo, longest, out);
   const auto clusterPlane = mergePlanes(pair, clusters, out);
   moveVertices(pair, charts, triangleChart, chartCluster, clusterPlane, out);
+  chartSides(pair, charts, triangleChart, opposed, out);
   return out;
 }
 

@@ -51,6 +51,13 @@ struct SnappedPolycube {
   std::vector<std::array<int, 3>> triangles;
   /// Plane of each triangle: axis * 2^28 + index into planes[axis] (see facePlaneAxis()).
   std::vector<int> trianglePlane;
+  /// Outward side of each triangle along its plane's axis (+1 or -1; 0 for a triangle in no
+  /// chart): the sign of the signed area of its sheet, the charts of its plane joined across
+  /// edges whichever way they face. A triangle folded over in the input polycube (facing against
+  /// the triangles around it on the same plane) so faces its sheet's way, not its own.
+  std::vector<int> triangleSide;
+  std::size_t foldedTriangles = 0;  ///< triangles whose own facing is against their side
+  double foldedArea = 0;            ///< their total area (polycube units)
   /// Sorted, distinct planes per axis.
   std::array<std::vector<Plane>, 3> planes;
   /// lattice = (polycube - offset) * scale
