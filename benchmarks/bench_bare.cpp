@@ -12,31 +12,12 @@
 #include <filesystem>
 #include <map>
 
+#include "bench_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using namespace polyfab;
-
-io::TriMesh subdivide(const io::TriMesh& in) {
-  io::TriMesh out;
-  out.points = in.points;
-  std::map<std::pair<int, int>, int> mid;
-  auto midpoint = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto it = mid.find(key);
-    if (it != mid.end()) return it->second;
-    out.points.push_back((in.points[a] + in.points[b]) / 2);
-    return mid[key] = int(out.points.size()) - 1;
-  };
-  for (const auto& t : in.triangles) {
-    const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
-    out.triangles.push_back({t[0], a, c});
-    out.triangles.push_back({t[1], b, a});
-    out.triangles.push_back({t[2], c, b});
-    out.triangles.push_back({a, b, c});
-  }
-  return out;
-}
 
 // The input as an OBJ file of at least @a thousands thousand triangles, written once.
 fs::path inputFile(int thousands, std::string& name, std::size_t& triangles) {
@@ -47,7 +28,8 @@ fs::path inputFile(int thousands, std::string& name, std::size_t& triangles) {
   if (it == made.end()) {
     io::TriMesh mesh =
         fs::exists(bunny) ? polyfab::readSurface(bunny) : examples::makeBareExample("blob");
-    while (mesh.triangles.size() < std::size_t(thousands) * 1000) mesh = subdivide(mesh);
+    while (mesh.triangles.size() < std::size_t(thousands) * 1000)
+      mesh.triangles = bench::subdivideTriangles(mesh.triangles, {&mesh.points});
     std::vector<std::vector<int>> faces;
     for (const auto& t : mesh.triangles) faces.push_back({t[0], t[1], t[2]});
     const fs::path path =

@@ -107,24 +107,7 @@ const SurfacePair& surfacePair(const std::string& name, int levels) {
       if (used[v] < 0) used[v] = int(m.size()), m.push_back(model[v]), c.push_back(cube[v]);
       v = used[v];
     }
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto [slot, fresh] = mid.try_emplace(std::minmax(a, b), int(m.size()));
-      if (fresh) m.push_back((m[a] + m[b]) / 2), c.push_back((c[a] + c[b]) / 2);
-      return slot->second;
-    };
-    std::vector<std::array<int, 3>> next;
-    next.reserve(4 * tris.size());
-    for (const auto& t : tris) {
-      const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), d = midpoint(t[2], t[0]);
-      next.push_back({t[0], a, d});
-      next.push_back({t[1], b, a});
-      next.push_back({t[2], d, b});
-      next.push_back({a, b, d});
-    }
-    tris = std::move(next);
-  }
+  for (int level = 0; level < levels; ++level) tris = subdivideTriangles(tris, {&m, &c});
   const fs::path dir = fs::temp_directory_path() / ("polyfab_bench_exact_" + key);
   fs::create_directories(dir);
   out.model = dir / "model.obj";

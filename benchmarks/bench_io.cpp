@@ -19,6 +19,8 @@
 #include <map>
 #include <sstream>
 
+#include "bench_support.h"
+
 namespace polyfab::bench {
 namespace {
 
@@ -54,24 +56,15 @@ void writeOff(const fs::path& path, const io::Mesh& m) {
   std::ofstream(path) << out.str();
 }
 
-/// Midpoint subdivision of a polygon surface (fanned into triangles): every triangle into 4,
-/// each edge midpoint shared by its two triangles.
+/// Midpoint subdivision of a polygon surface, fanned into triangles first.
 io::Mesh subdivide(const io::Mesh& mesh) {
+  std::vector<std::array<int, 3>> triangles;
+  for (const auto& f : mesh.faces)
+    for (std::size_t k = 1; k + 1 < f.size(); ++k) triangles.push_back({f[0], f[k], f[k + 1]});
   io::Mesh out;
   out.points = mesh.points;
-  std::map<std::pair<int, int>, int> midpoints;
-  const auto midpoint = [&](int a, int b) {
-    const auto [it, added] =
-        midpoints.emplace(std::minmax(a, b), static_cast<int>(out.points.size()));
-    if (added) out.points.push_back(0.5 * (mesh.points[a] + mesh.points[b]));
-    return it->second;
-  };
-  for (const auto& f : mesh.faces)
-    for (std::size_t k = 1; k + 1 < f.size(); ++k) {
-      const int a = f[0], b = f[k], c = f[k + 1];
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      out.faces.insert(out.faces.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
-    }
+  for (const auto& t : bench::subdivideTriangles(triangles, {&out.points}))
+    out.faces.push_back({t[0], t[1], t[2]});
   return out;
 }
 
@@ -140,7 +133,7 @@ void read(benchmark::State& state, const std::string& format, int k, bool fromFi
   state.SetLabel(std::to_string(elements) + " elements");
 }
 
-void registerAll() {
+void registerIo() {
   const int sizes[] = {64, 1024};
   for (int k : sizes)
     for (const char* fmt : kFormats) {
@@ -168,7 +161,7 @@ void registerAll() {
 }  // namespace polyfab::bench
 
 int main(int argc, char** argv) {
-  polyfab::bench::registerAll();
+  polyfab::bench::registerIo();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -242,4 +242,27 @@ std::size_t cutPlaneCount(const sweep::Decomposition& d) {
   return n;
 }
 
+std::vector<std::array<int, 3>> subdivideTriangles(
+    const std::vector<std::array<int, 3>>& triangles,
+    const std::vector<std::vector<Eigen::Vector3d>*>& attributes) {
+  if (attributes.empty()) return triangles;
+  std::map<std::pair<int, int>, int> mid;
+  const auto midpoint = [&](int a, int b) {
+    const auto [slot, fresh] = mid.try_emplace(std::minmax(a, b), int(attributes[0]->size()));
+    if (fresh)
+      for (auto* values : attributes) values->push_back(((*values)[a] + (*values)[b]) / 2);
+    return slot->second;
+  };
+  std::vector<std::array<int, 3>> out;
+  out.reserve(4 * triangles.size());
+  for (const auto& t : triangles) {
+    const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
+    out.push_back({t[0], a, c});
+    out.push_back({t[1], b, a});
+    out.push_back({t[2], c, b});
+    out.push_back({a, b, c});
+  }
+  return out;
+}
+
 }  // namespace polyfab::bench

@@ -11,6 +11,8 @@
 #include <polyfab/vdbcore/pair.h>
 #include <polyfab/vdbcore/snap.h>
 
+#include <Eigen/Core>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -104,5 +106,13 @@ int runMain(int argc, char** argv);
 
 /// Distinct cut planes of a decomposition (paper mode: planes of concave edges).
 std::size_t cutPlaneCount(const sweep::Decomposition& d);
+
+/// @brief Midpoint subdivision: every triangle into four, the midpoint of each edge shared by
+///        its two triangles and appended, at the same index, to every array of @a attributes
+///        (for a pair: its model and its polycube points).
+/// @return the new triangles (the old corner ids are kept)
+std::vector<std::array<int, 3>> subdivideTriangles(
+    const std::vector<std::array<int, 3>>& triangles,
+    const std::vector<std::vector<Eigen::Vector3d>*>& attributes);
 
 }  // namespace polyfab::bench
