@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <utility>
 
 namespace polyfab::mapping::detail {
@@ -12,19 +13,14 @@ namespace {
 
 using Edge = std::pair<int, int>;  // directed: from, to
 
-// Edges u -> v on a cut plane of a piece that no triangle of it uses as v -> u (and that it
-// uses once); onPlane: per vertex, bit a when its coordinate a is a cut plane.
-std::vector<Edge> openEdges(const PieceMesh& mesh, const std::vector<Eigen::Vector3d>& L,
-                            const std::vector<std::uint8_t>& onPlane) {
-  auto seam = [&](int u, int v) {
-    for (int a = 0; a < 3; ++a)
-      if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
-    return false;
-  };
+// The edges u -> v among those @a keep accepts (a predicate that accepts v -> u too) that
+// piece @a mesh uses once and never as v -> u, sorted.
+template <class Keep>
+std::vector<Edge> openEdges(const PieceMesh& mesh, Keep&& keep) {
   std::vector<Edge> directed;
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k)
-      if (seam(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
+      if (keep(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
   std::sort(directed.begin(), directed.end());
   std::vector<Edge> open;
   for (std::size_t i = 0; i < directed.size(); ++i) {
@@ -35,6 +31,13 @@ std::vector<Edge> openEdges(const PieceMesh& mesh, const std::vector<Eigen::Vect
       open.push_back(e);
   }
   return open;
+}
+
+// The only piece of @a open (sorted (edge, piece) pairs) with @a e open, else -1.
+int soleOwner(const std::vector<std::pair<Edge, int>>& open, const Edge& e) {
+  auto it = std::lower_bound(open.begin(), open.end(), std::pair<Edge, int>{e, -1});
+  if (it == open.end() || it->first != e) return -1;
+  return (it + 1 != open.end() && (it + 1)->first == e) ? -1 : it->second;
 }
 
 // Closed directed loops covering @a edges, walked from the smallest unused edge taking the
@@ -75,6 +78,136 @@ std::vector<std::vector<int>> loopsOf(const std::vector<Edge>& edges) {
   return loops;
 }
 
+// One shared patch over the loop @a loop of piece @a a's open edges (u -> v for consecutive
+// vertices, the last back to the first): a fan around the loop's mean (in model and lattice
+// space), added to a with triangles v -> u and, the other way round, to b.
+void addPatch(Pieces& pieces, int a, int b, const std::vector<int>& loop) {
+  const int centre = int(pieces.points.size());
+  Eigen::Vector3d model = Eigen::Vector3d::Zero(), lattice = Eigen::Vector3d::Zero();
+  for (int v : loop) {
+    model += pieces.points[v];
+    lattice += pieces.exactLatticePoints[v];
+  }
+  pieces.points.push_back(model / double(loop.size()));
+  pieces.exactLatticePoints.push_back(lattice / double(loop.size()));
+  pieces.onSkin.push_back(0);
+  PieceMesh& ma = pieces.pieces[a];
+  PieceMesh& mb = pieces.pieces[b];
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const int u = loop[k], v = loop[(k + 1) % loop.size()];
+    ma.triangles.push_back({v, u, centre});
+    mb.triangles.push_back({u, v, centre});
+    for (auto [mesh, other] : {std::pair{&ma, b}, std::pair{&mb, a}}) {
+      mesh->triangleTags.push_back(FaceTag::Interface);
+      mesh->triangleNeighbours.push_back(other);
+      mesh->triangleSources.push_back(-1);
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// A hole of several pieces: per piece, its open edges (sorted) and each one's partner piece.
+struct Hole {
+  std::map<int, std::vector<std::pair<Edge, int>>> edges;  // piece -> (edge, partner)
+};
+
+// Close a hole of three or more pieces along a junction (stitch.h); false, with nothing added,
+// when it is not of that form.
+bool closeJunction(const Hole& hole, Pieces& pieces) {
+  // Per piece: its one loop, and the runs of it beside one partner each.
+  struct Run {
+    int partner;
+    std::vector<int> vertices;  // from one junction vertex to the other
+  };
+  std::map<int, std::vector<Run>> runs;
+  std::vector<int> junction;
+  for (const auto& [piece, list] : hole.edges) {
+    std::vector<Edge> edges;
+    std::map<Edge, int> partner;
+    for (const auto& [e, q] : list) edges.push_back(e), partner[e] = q;
+    const std::vector<std::vector<int>> loops = loopsOf(edges);
+    if (loops.size() != 1 || loops[0].size() != edges.size()) return false;  // or pinched
+    const std::vector<int>& loop = loops[0];
+    const std::size_t n = loop.size();
+    const auto beside = [&](std::size_t k) { return partner.at({loop[k], loop[(k + 1) % n]}); };
+    std::vector<std::size_t> changes;  // loop positions where the partner changes
+    for (std::size_t k = 0; k < n; ++k)
+      if (beside(k) != beside((k + n - 1) % n)) changes.push_back(k);
+    if (changes.size() != 2) return false;
+    std::vector<int> ends{loop[changes[0]], loop[changes[1]]};
+    std::sort(ends.begin(), ends.end());
+    if (ends[0] == ends[1] || (!junction.empty() && junction != ends)) return false;
+    junction = ends;
+    for (int r = 0; r < 2; ++r) {
+      Run run{beside(changes[r]), {}};
+      for (std::size_t k = changes[r]; k != changes[1 - r]; k = (k + 1) % n)
+        run.vertices.push_back(loop[k]);
+      run.vertices.push_back(loop[changes[1 - r]]);
+      runs[piece].push_back(std::move(run));
+    }
+  }
+  // Each pair's runs must be each other's reverse.
+  for (const auto& [a, mine] : runs)
+    for (const Run& run : mine) {
+      const auto it = runs.find(run.partner);
+      if (it == runs.end()) return false;
+      const auto back = std::find_if(it->second.begin(), it->second.end(),
+                                     [&](const Run& r) { return r.partner == a; });
+      if (back == it->second.end() ||
+          !std::equal(run.vertices.begin(), run.vertices.end(), back->vertices.rbegin(),
+                      back->vertices.rend()))
+        return false;
+    }
+  // One fan per pair, over a's run closed by the chord back to its start (none where the run is
+  // the chord itself: the pair's own faces meet there, and the others' fans close it).
+  for (const auto& [a, mine] : runs)
+    for (const Run& run : mine)
+      if (a < run.partner && run.vertices.size() >= 3)
+        addPatch(pieces, a, run.partner, run.vertices);
+  return true;
+}
+
+// The holes whose every open edge has its reverse open in exactly one other piece, each
+// closed when it is between two pieces or along a junction of more; returns the holes closed.
+std::size_t closeHoles(const std::vector<std::pair<Edge, int>>& open, Pieces& pieces) {
+  // Holes: open edges joined through their vertices.
+  std::map<int, int> parent;
+  const auto find = [&](int v) {
+    while (parent.at(v) != v) v = parent[v] = parent.at(parent[v]);
+    return v;
+  };
+  for (const auto& [e, p] : open) parent.emplace(e.first, e.first), parent.emplace(e.second, e.second);
+  for (const auto& [e, p] : open) parent[find(e.first)] = find(e.second);
+  std::map<int, Hole> holes;
+  std::set<int> unmatched;
+  for (const auto& [e, p] : open) {
+    const int root = find(e.first);
+    const int partner = soleOwner(open, {e.second, e.first});
+    if (soleOwner(open, e) != p || partner < 0 || partner == p) unmatched.insert(root);
+    holes[root].edges[p].push_back({e, partner});
+  }
+  std::size_t closed = 0;
+  for (const auto& [root, hole] : holes) {
+    if (unmatched.count(root)) continue;
+    if (hole.edges.size() == 2) {
+      const int a = hole.edges.begin()->first, b = std::next(hole.edges.begin())->first;
+      std::vector<Edge> edges;
+      for (const auto& [e, q] : hole.edges.begin()->second) edges.push_back(e);
+      for (const std::vector<int>& loop : loopsOf(edges))
+        if (loop.size() >= 3) {
+          addPatch(pieces, a, b, loop);
+          ++closed;
+        }
+    } else if (hole.edges.size() >= 3 && closeJunction(hole, pieces)) {
+      ++closed;
+    }
+  }
+  return closed;
+}
+
 }  // namespace
 
 std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces) {
@@ -83,55 +216,55 @@ std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces
   for (std::size_t v = 0; v < L.size(); ++v)
     for (int a = 0; a < 3; ++a)
       if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
+  // Each piece's open edges between vertices on cut planes (where the seams are), in piece order.
   std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    for (const Edge& e : openEdges(pieces.pieces[p], L, onPlane)) open.push_back({e, int(p)});
+    for (const Edge& e : openEdges(pieces.pieces[p], [&](int u, int v) {
+           return onPlane[u] != 0 && onPlane[v] != 0;
+         }))
+      open.push_back({e, int(p)});
   if (open.empty()) return 0;
   std::sort(open.begin(), open.end());
-  // Seams per piece pair (a < b), as a's edges.
-  std::map<std::pair<int, int>, std::vector<Edge>> seams;
-  auto owners = [&](const Edge& e, int& owner) {
-    auto lo = std::lower_bound(open.begin(), open.end(), std::pair<Edge, int>{e, -1});
-    int count = 0;
-    for (auto it = lo; it != open.end() && it->first == e; ++it) owner = it->second, ++count;
-    return count;
+  // Seams (both ends on one cut plane, so v -> u too) per piece pair (a < b), as a's edges.
+  const auto seam = [&](const Edge& e) {
+    for (int a = 0; a < 3; ++a)
+      if ((onPlane[e.first] >> a & 1) && L[e.first][a] == L[e.second][a]) return true;
+    return false;
   };
-  for (const auto& [e, a] : open) {
-    int self = -1, b = -1;
-    if (owners(e, self) != 1 || owners({e.second, e.first}, b) != 1 || b == a || a > b) continue;
+  std::vector<std::pair<Edge, int>> seamOpen;
+  for (const auto& item : open)
+    if (seam(item.first)) seamOpen.push_back(item);
+  std::map<std::pair<int, int>, std::vector<Edge>> seams;
+  for (const auto& [e, a] : seamOpen) {
+    const int b = soleOwner(seamOpen, {e.second, e.first});
+    if (soleOwner(seamOpen, e) != a || b < 0 || b == a || a > b) continue;
     seams[{a, b}].push_back(e);
   }
   std::size_t closed = 0;
+  std::set<std::pair<Edge, int>> done;  // open edges the seam patches closed
   for (auto& [pair, edges] : seams) {
     std::sort(edges.begin(), edges.end());
     for (const std::vector<int>& loop : loopsOf(edges)) {
       if (loop.size() < 3) continue;
-      const int centre = int(pieces.points.size());
-      Eigen::Vector3d model = Eigen::Vector3d::Zero(), lattice = Eigen::Vector3d::Zero();
-      for (int v : loop) {
-        model += pieces.points[v];
-        lattice += pieces.exactLatticePoints[v];
-      }
-      pieces.points.push_back(model / double(loop.size()));
-      pieces.exactLatticePoints.push_back(lattice / double(loop.size()));
-      pieces.onSkin.push_back(0);
-      PieceMesh& a = pieces.pieces[pair.first];
-      PieceMesh& b = pieces.pieces[pair.second];
+      addPatch(pieces, pair.first, pair.second, loop);
       for (std::size_t k = 0; k < loop.size(); ++k) {
         const int u = loop[k], v = loop[(k + 1) % loop.size()];
-        // a has u -> v open: its patch triangle runs v -> u; b's the other way.
-        a.triangles.push_back({v, u, centre});
-        b.triangles.push_back({u, v, centre});
-        for (auto [mesh, other] : {std::pair{&a, pair.second}, std::pair{&b, pair.first}}) {
-          mesh->triangleTags.push_back(FaceTag::Interface);
-          mesh->triangleNeighbours.push_back(other);
-          mesh->triangleSources.push_back(-1);
-        }
+        done.insert({{u, v}, pair.first});
+        done.insert({{v, u}, pair.second});
       }
       ++closed;
     }
   }
-  return closed;
+  // Then the holes left, whatever planes their edges lie on: if any open edge is left, every
+  // piece's open edges now (with the seam patches), off the planes too.
+  if (std::all_of(open.begin(), open.end(), [&](const auto& item) { return done.count(item); }))
+    return closed;
+  std::vector<std::pair<Edge, int>> rest;
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
+    for (const Edge& e : openEdges(pieces.pieces[p], [](int, int) { return true; }))
+      rest.push_back({e, int(p)});
+  std::sort(rest.begin(), rest.end());
+  return closed + closeHoles(rest, pieces);
 }
 
 }  // namespace polyfab::mapping::detail

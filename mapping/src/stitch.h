@@ -18,7 +18,19 @@
 /// in lattice space), added to A and, reversed, to B as interface triangles. The patch is
 /// shared vertex for vertex, so the pieces' volumes still cancel exactly, and the skins are
 /// untouched. Loops that do not close (a seam shared with a third piece, unmatched edges) are
-/// left as they are, so the checks still see them. Serial and deterministic.
+/// left as they are, so the checks still see them.
+///
+/// Then, if an open edge between vertices on cut planes is left (pieces meet there), the holes
+/// whose open edges (on any plane or none) each have their reverse open in exactly one other
+/// piece: where a patch of skin
+/// maps to a point of lattice space (a cut line through a sliver that snapping collapsed), the
+/// pieces meeting there are left with such holes. Between two pieces, each loop gets one shared
+/// fan as above. Between three or more pieces meeting along a junction, every piece's hole must
+/// be one loop that runs from one junction vertex to the other beside one piece and back beside
+/// another, the same two junction vertices for all: each pair of pieces then shares one fan over
+/// its part of the hole closed by the chord between the junction vertices, so each piece's fans
+/// close its hole and the chord lies inside it. Other holes are left as they are. Serial and
+/// deterministic.
 
 #include <polyfab/mapping/pieces.h>
 
@@ -28,8 +40,9 @@
 
 namespace polyfab::mapping::detail {
 
-/// @brief Close matching open loops of exact pieces with shared patches; returns the loops
-///        closed.
+/// @brief Close matching open loops of exact pieces with shared patches (seams, then the other
+///        holes, see the file comment); returns the loops and holes closed.
 std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces);
+
 
 }  // namespace polyfab::mapping::detail
