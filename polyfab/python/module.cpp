@@ -9,7 +9,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,58 +73,51 @@ struct Keywords {
   }
 };
 
+/// Each keyword and how it sets its option, in the order the error message lists them.
+struct Keyword {
+  const char* name;
+  void (*set)(Keywords&, py::handle);
+};
+const Keyword kKeywords[] = {
+    {"cuts", [](Keywords& k, py::handle v) { k.cuts = py::cast<std::string>(v); }},
+    {"resolution", [](Keywords& k, py::handle v) { k.resolution = py::cast<int>(v); }},
+    {"scale", [](Keywords& k, py::handle v) { k.scale = py::cast<double>(v); }},
+    {"snap_tolerance", [](Keywords& k, py::handle v) { k.snapTolerance = py::cast<double>(v); }},
+    {"align_tolerance", [](Keywords& k, py::handle v) { k.alignTolerance = py::cast<double>(v); }},
+    {"until", [](Keywords& k, py::handle v) { k.until = py::cast<std::string>(v); }},
+    {"quad_size", [](Keywords& k, py::handle v) { k.quadSize = py::cast<int>(v); }},
+    {"interfaces", [](Keywords& k, py::handle v) { k.interfaces = py::cast<std::string>(v); }},
+    {"threads", [](Keywords& k, py::handle v) { k.threads = py::cast<int>(v); }},
+    {"skin", [](Keywords& k, py::handle v) { k.skin = py::cast<std::string>(v); }},
+    {"cells", [](Keywords& k, py::handle v) { k.cells = py::cast<int>(v); }},
+    {"cell_size", [](Keywords& k, py::handle v) { k.cellSize = py::cast<double>(v); }},
+    {"align", [](Keywords& k, py::handle v) { k.align = py::cast<std::string>(v); }},
+    {"repair", [](Keywords& k, py::handle v) { k.repair = py::cast<bool>(v); }},
+    {"printer", [](Keywords& k, py::handle v) { k.print.printer = py::cast<std::string>(v); }},
+    {"units", [](Keywords& k, py::handle v) { k.print.units = py::cast<std::string>(v); }},
+    {"model_size", [](Keywords& k, py::handle v) { k.print.modelSize = py::cast<double>(v); }},
+    {"clearance", [](Keywords& k, py::handle v) { k.print.clearance = py::cast<double>(v); }},
+    {"merge", [](Keywords& k, py::handle v) { k.print.merge = py::cast<std::string>(v); }},
+    {"min_thickness", [](Keywords& k, py::handle v) { k.print.minThickness = py::cast<double>(v); }},
+    {"overhang", [](Keywords& k, py::handle v) { k.print.overhang = py::cast<double>(v); }},
+};
+
 /// The keyword options from **kwargs; an unknown keyword is an error naming the known ones.
 Keywords keywords(const py::kwargs& kwargs) {
   Keywords k;
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::cast<std::string>(key);
-    if (name == "cuts")
-      k.cuts = py::cast<std::string>(value);
-    else if (name == "resolution")
-      k.resolution = py::cast<int>(value);
-    else if (name == "scale")
-      k.scale = py::cast<double>(value);
-    else if (name == "snap_tolerance")
-      k.snapTolerance = py::cast<double>(value);
-    else if (name == "align_tolerance")
-      k.alignTolerance = py::cast<double>(value);
-    else if (name == "until")
-      k.until = py::cast<std::string>(value);
-    else if (name == "quad_size")
-      k.quadSize = py::cast<int>(value);
-    else if (name == "interfaces")
-      k.interfaces = py::cast<std::string>(value);
-    else if (name == "threads")
-      k.threads = py::cast<int>(value);
-    else if (name == "skin")
-      k.skin = py::cast<std::string>(value);
-    else if (name == "cells")
-      k.cells = py::cast<int>(value);
-    else if (name == "cell_size")
-      k.cellSize = py::cast<double>(value);
-    else if (name == "align")
-      k.align = py::cast<std::string>(value);
-    else if (name == "repair")
-      k.repair = py::cast<bool>(value);
-    else if (name == "printer")
-      k.print.printer = py::cast<std::string>(value);
-    else if (name == "units")
-      k.print.units = py::cast<std::string>(value);
-    else if (name == "model_size")
-      k.print.modelSize = py::cast<double>(value);
-    else if (name == "clearance")
-      k.print.clearance = py::cast<double>(value);
-    else if (name == "merge")
-      k.print.merge = py::cast<std::string>(value);
-    else if (name == "min_thickness")
-      k.print.minThickness = py::cast<double>(value);
-    else if (name == "overhang")
-      k.print.overhang = py::cast<double>(value);
-    else
-      throw InputError("", 0, "unknown keyword '" + name + "'",
-                       "use cuts, resolution, scale, snap_tolerance, align_tolerance, until, "
-                       "quad_size, interfaces, threads, skin, cells, cell_size, align, repair, "
-                       "printer, units, model_size, clearance, merge, min_thickness or overhang");
+    const Keyword* it = std::find_if(std::begin(kKeywords), std::end(kKeywords),
+                                     [&](const Keyword& w) { return name == w.name; });
+    if (it != std::end(kKeywords)) {
+      it->set(k, value);
+      continue;
+    }
+    std::string known;
+    for (const Keyword& w : kKeywords)
+      known += std::string(known.empty() ? "" : &w == std::end(kKeywords) - 1 ? " or " : ", ") +
+               w.name;
+    throw InputError("", 0, "unknown keyword '" + name + "'", "use " + known);
   }
   return k;
 }
