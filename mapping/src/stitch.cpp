@@ -216,49 +216,37 @@ std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces
   for (std::size_t v = 0; v < L.size(); ++v)
     for (int a = 0; a < 3; ++a)
       if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
-  // Each piece's open edges between vertices on cut planes (where the seams are), in piece order.
-  std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
-  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    for (const Edge& e : openEdges(pieces.pieces[p], [&](int u, int v) {
-           return onPlane[u] != 0 && onPlane[v] != 0;
-         }))
-      open.push_back({e, int(p)});
-  if (open.empty()) return 0;
-  std::sort(open.begin(), open.end());
-  // Seams (both ends on one cut plane, so v -> u too) per piece pair (a < b), as a's edges.
-  const auto seam = [&](const Edge& e) {
+  // Seam edges: both ends on one cut plane (so v -> u too).
+  const auto seam = [&](int u, int v) {
     for (int a = 0; a < 3; ++a)
-      if ((onPlane[e.first] >> a & 1) && L[e.first][a] == L[e.second][a]) return true;
+      if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
     return false;
   };
-  std::vector<std::pair<Edge, int>> seamOpen;
-  for (const auto& item : open)
-    if (seam(item.first)) seamOpen.push_back(item);
+  std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
+    for (const Edge& e : openEdges(pieces.pieces[p], seam)) open.push_back({e, int(p)});
+  if (open.empty()) return 0;
+  std::sort(open.begin(), open.end());
+  // Seams per piece pair (a < b), as a's edges.
   std::map<std::pair<int, int>, std::vector<Edge>> seams;
-  for (const auto& [e, a] : seamOpen) {
-    const int b = soleOwner(seamOpen, {e.second, e.first});
-    if (soleOwner(seamOpen, e) != a || b < 0 || b == a || a > b) continue;
+  for (const auto& [e, a] : open) {
+    const int b = soleOwner(open, {e.second, e.first});
+    if (soleOwner(open, e) != a || b < 0 || b == a || a > b) continue;
     seams[{a, b}].push_back(e);
   }
-  std::size_t closed = 0;
-  std::set<std::pair<Edge, int>> done;  // open edges the seam patches closed
+  std::size_t closed = 0, closedEdges = 0;
   for (auto& [pair, edges] : seams) {
     std::sort(edges.begin(), edges.end());
     for (const std::vector<int>& loop : loopsOf(edges)) {
       if (loop.size() < 3) continue;
       addPatch(pieces, pair.first, pair.second, loop);
-      for (std::size_t k = 0; k < loop.size(); ++k) {
-        const int u = loop[k], v = loop[(k + 1) % loop.size()];
-        done.insert({{u, v}, pair.first});
-        done.insert({{v, u}, pair.second});
-      }
+      closedEdges += 2 * loop.size();  // a's and b's
       ++closed;
     }
   }
-  // Then the holes left, whatever planes their edges lie on: if any open edge is left, every
-  // piece's open edges now (with the seam patches), off the planes too.
-  if (std::all_of(open.begin(), open.end(), [&](const auto& item) { return done.count(item); }))
-    return closed;
+  if (closedEdges == open.size()) return closed;
+  // Seam edges are left open: the holes there, whatever planes their edges lie on, from every
+  // piece's open edges now (with the seam patches).
   std::vector<std::pair<Edge, int>> rest;
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
     for (const Edge& e : openEdges(pieces.pieces[p], [](int, int) { return true; }))

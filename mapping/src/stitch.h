@@ -20,9 +20,8 @@
 /// untouched. Loops that do not close (a seam shared with a third piece, unmatched edges) are
 /// left as they are, so the checks still see them.
 ///
-/// Then, if an open edge between vertices on cut planes is left (pieces meet there), the holes
-/// whose open edges (on any plane or none) each have their reverse open in exactly one other
-/// piece: where a patch of skin
+/// Then, if a seam edge is left open, the holes whose open edges (on one plane or not) each have
+/// their reverse open in exactly one other piece: where a patch of skin
 /// maps to a point of lattice space (a cut line through a sliver that snapping collapsed), the
 /// pieces meeting there are left with such holes. Between two pieces, each loop gets one shared
 /// fan as above. Between three or more pieces meeting along a junction, every piece's hole must
