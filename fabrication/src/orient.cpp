@@ -145,10 +145,13 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
   all.back().base = "assembled";
   if (box && box->fits)
     for (bool flip : {false, true}) all.push_back(boxPose(hull, *box, flip, usable, options));
-  const SupportScene scene(estimator, soup.points, soup.triangles);
-  for (auto& o : all) o.support = scene.estimate(o.pose, options.support);
   bool anyFits = false;
   for (const auto& o : all) anyFits = anyFits || o.fits;
+  // The support of the candidates the choice looks at (those that fit, if any do), or of every
+  // one when they are all asked for.
+  const SupportScene scene(estimator, soup.points, soup.triangles);
+  for (auto& o : all)
+    if (candidates || o.fits || !anyFits) o.support = scene.estimate(o.pose, options.support);
   std::size_t best = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (anyFits && !all[i].fits) continue;

@@ -105,7 +105,8 @@ struct OrientOptions {
 /// @param box when not null and fitting: two more candidates, "box" and "box-flipped", the
 ///        fitting oriented box's own pose in its permutation (so a piece that fits gets a pose
 ///        that fits) and upside down
-/// @param candidates when not null, receives every candidate
+/// @param candidates when not null, receives every candidate, each with its support (without
+///        it, the support of a candidate that does not fit is only estimated when none fits)
 /// @param hull when not null, points whose convex hull is the soup's (poses use only these);
 ///        else computed
 Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& frame,
