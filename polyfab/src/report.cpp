@@ -62,6 +62,8 @@ Json latticeJson(const Result& r) {
           {"max_displacement_lattice", s.maxDisplacement},
           {"max_displacement", s.maxDisplacement / s.scale},
           {"worst_vertex", s.worstVertex + 1},
+          {"folded_triangles", s.foldedTriangles},  // facing against their sheet (snap.h)
+          {"folded_area", s.foldedArea},
           {"cells", ivec(cells)},
           {"active_voxels", r.lattice.activeVoxelCount()},
           {"leaves", r.lattice.leafCount()},

@@ -86,6 +86,7 @@ TEST(Cli, InfoReportsThePair) {
   EXPECT_EQ(j["pair"]["kind"], "surface");
   EXPECT_EQ(j["pair"]["genus"], 0);
   EXPECT_EQ(j["lattice"]["planes"], json({4, 3, 2}));
+  EXPECT_EQ(j["lattice"]["folded_triangles"], 0);  // the example's faces are not folded
   EXPECT_EQ(j["concave_edges"].get<int>() % 2, 0);
 }
 
