@@ -5,6 +5,9 @@
 #include <polyfab/io/output_folder.h>
 #include <polyfab/output/layout.h>
 #include <polyfab/output/output.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cctype>
@@ -20,46 +23,64 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Faces of one piece through @a remap, flipped for a mirrored model (STL writers split every
-// quad along its 0-2 diagonal).
-void appendFaces(const mapping::PieceMesh& piece, bool mirrored, const std::vector<int>& remap,
-                 std::vector<std::array<int, 4>>& faces) {
-  for (const auto& q : piece.quads) {
-    const std::array<int, 4> f{remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]};
-    faces.push_back(mirrored ? std::array<int, 4>{f[0], f[3], f[2], f[1]} : f);
+// What the faces of a file are: quads only (lattice pieces), triangles only (exact pieces) or
+// polygons (pieces with both); io writes the same bytes for the same faces in any of them.
+enum class FaceKind { Quads, Triangles, Polygons };
+
+FaceKind faceKind(const mapping::Pieces& pieces) {
+  bool quads = false, triangles = false;
+  for (const auto& piece : pieces.pieces) {
+    quads |= !piece.quads.empty();
+    triangles |= !piece.triangles.empty();
   }
+  return quads && triangles ? FaceKind::Polygons
+                            : (triangles ? FaceKind::Triangles : FaceKind::Quads);
 }
 
-// Quads and triangles (exact pieces) of one piece as polygons, quads first.
-void appendPolygons(const mapping::PieceMesh& piece, bool mirrored, const std::vector<int>& remap,
-                    std::vector<std::vector<int>>& faces) {
-  std::vector<std::array<int, 4>> quads;
-  appendFaces(piece, mirrored, remap, quads);
-  for (const auto& q : quads) faces.push_back({q[0], q[1], q[2], q[3]});
-  for (const auto& t : piece.triangles)
-    faces.push_back(mirrored ? std::vector<int>{remap[t[0]], remap[t[2]], remap[t[1]]}
-                             : std::vector<int>{remap[t[0]], remap[t[1]], remap[t[2]]});
-}
-
-// The faces of a file: quads only (lattice pieces, written without a heap allocation per face)
-// or polygons once any piece has triangles; io writes the same bytes for the same faces.
+// The faces of a file, pieces filled in at their offsets (so in parallel): quads and triangles
+// without a heap allocation per face; a piece's quads come before its triangles.
 struct FileFaces {
-  bool polygons = false;
+  FaceKind kind = FaceKind::Quads;
   std::vector<std::array<int, 4>> quads;
-  std::vector<std::vector<int>> all;
-  void clear() { quads.clear(), all.clear(); }
-  void append(const mapping::PieceMesh& piece, bool mirrored, const std::vector<int>& remap) {
-    if (polygons)
-      appendPolygons(piece, mirrored, remap, all);
-    else
-      appendFaces(piece, mirrored, remap, quads);
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::vector<int>> polygons;
+
+  void resize(std::size_t count) {
+    if (kind == FaceKind::Quads) polyfab::detail::reserveLarge(quads, count), quads.resize(count);
+    if (kind == FaceKind::Triangles)
+      polyfab::detail::reserveLarge(triangles, count), triangles.resize(count);
+    if (kind == FaceKind::Polygons) polygons.resize(count);
+  }
+  // Faces [first, first + piece.faceCount()) from @a piece through @a map, flipped for a
+  // mirrored model (STL writers split every quad along its 0-2 diagonal).
+  template <class Map>
+  void fill(const mapping::PieceMesh& piece, bool mirrored, const Map& map, std::size_t first) {
+    for (const auto& q : piece.quads) {
+      const std::array<int, 4> f =
+          mirrored ? std::array<int, 4>{map(q[0]), map(q[3]), map(q[2]), map(q[1])}
+                   : std::array<int, 4>{map(q[0]), map(q[1]), map(q[2]), map(q[3])};
+      if (kind == FaceKind::Quads)
+        quads[first++] = f;
+      else
+        polygons[first++] = {f[0], f[1], f[2], f[3]};
+    }
+    for (const auto& t : piece.triangles) {
+      const std::array<int, 3> f = mirrored ? std::array<int, 3>{map(t[0]), map(t[2]), map(t[1])}
+                                            : std::array<int, 3>{map(t[0]), map(t[1]), map(t[2])};
+      if (kind == FaceKind::Triangles)
+        triangles[first++] = f;
+      else
+        polygons[first++] = {f[0], f[1], f[2]};
+    }
   }
   void write(const fs::path& path, const std::vector<Vector3d>& points,
              const io::WriteOptions& options) const {
-    if (polygons)
-      io::writeMesh(path, points, all, options);
-    else
+    if (kind == FaceKind::Quads)
       io::writeQuadMesh(path, points, quads, options);
+    else if (kind == FaceKind::Triangles)
+      io::writeTriangleMesh(path, points, triangles, options);
+    else
+      io::writeMesh(path, points, polygons, options);
   }
 };
 
@@ -150,91 +171,147 @@ Eigen::Vector3f pieceColor(int id) {
   return Eigen::Vector3f(float(r), float(g), float(b));
 }
 
-std::vector<std::string> writePieces(const fs::path& outdir, const mapping::Pieces& pieces,
-                                     const OutputOptions& options) {
-  io::OutputFolder folder(outdir);  // removes the staging folder unless committed
-  std::size_t written = 0;
-  const bool perPiece = options.perPiece && options.format != OutputFormat::ThreeMf;
-  const std::size_t totalFiles = (perPiece ? pieces.pieces.size() : 0) + 2;
-  auto done = [&](const std::string& name) {
-    ++written;
-    if (options.progress && !options.progress(double(written) / double(totalFiles), name.c_str()))
-      throw Cancelled();
-  };
-  std::vector<int> remap(pieces.points.size(), -1), seen(pieces.points.size(), -1);
-  std::vector<std::vector<int>> vertices(pieces.pieces.size());
-  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    vertices[p] = pieceVertices(pieces.pieces[p], seen, int(p));
-  bool anyTriangles = false;
-  for (const auto& piece : pieces.pieces) anyTriangles |= !piece.triangles.empty();
+namespace {
+
+// A remap table per thread (Pieces::points ids to a file's own), reused across pieces: a piece
+// reads only the entries of its own vertices, which it has just set.
+using RemapTables = tbb::enumerable_thread_specific<std::vector<int>>;
+
+// Files written in parallel at most this many at a time, then reported in order.
+constexpr std::size_t kFilesPerGroup = 8;
+
+// piece_NNN.<format>: the piece over its own vertices, in global id order.
+void writePieceFile(const fs::path& path, const mapping::Pieces& pieces, std::size_t p,
+                    const std::vector<int>& ids, FaceKind kind, std::vector<int>& remap) {
+  const mapping::PieceMesh& piece = pieces.pieces[p];
+  const std::vector<Vector3d> points = compactPoints(pieces, ids, 0, remap, Vector3d::Zero());
   FileFaces faces;
-  faces.polygons = anyTriangles;
-  if (perPiece) {
-    for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
-      const mapping::PieceMesh& piece = pieces.pieces[p];
-      std::vector<Vector3d> pts = compactPoints(pieces, vertices[p], 0, remap, Vector3d::Zero());
-      faces.clear();
-      faces.append(piece, pieces.mirrored, remap);
-      const std::string name = pieceFileName(piece.id, options.format);
-      io::WriteOptions wo;
-      wo.comment = "polyfab piece " + std::to_string(piece.id);
-      faces.write(folder.file(name), pts, wo);
-      done(name);
-    }
+  faces.kind = kind;
+  faces.resize(piece.faceCount());
+  faces.fill(
+      piece, pieces.mirrored, [&](int v) { return remap[v]; }, 0);
+  io::WriteOptions options;
+  options.comment = "polyfab piece " + std::to_string(piece.id);
+  faces.write(path, points, options);
+}
+
+// Where each piece's faces start in pieces.obj / exploded.obj, and the total at the end.
+std::vector<std::size_t> faceOffsets(const mapping::Pieces& pieces) {
+  std::vector<std::size_t> offsets(pieces.pieces.size() + 1, 0);
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
+    offsets[p + 1] = offsets[p] + pieces.pieces[p].faceCount();
+  return offsets;
+}
+
+// pieces.obj's groups and colours: skin faces in group piece_NNN, interface (cut) faces in
+// piece_NNN_interface, one colour per piece.
+io::WriteOptions assemblyGroups(const mapping::Pieces& pieces,
+                                const std::vector<std::size_t>& offsets) {
+  io::WriteOptions all;
+  all.comment = "polyfab pieces";
+  for (const auto& piece : pieces.pieces) {
+    all.groupNames.push_back(pieceName(piece.id));
+    all.groupNames.push_back(pieceName(piece.id) + "_interface");
   }
-  // pieces.obj: every piece over the shared vertices; exploded.obj: per piece copies moved out.
+  polyfab::detail::reserveLarge(all.faceGroups, offsets.back());
+  polyfab::detail::reserveLarge(all.faceColors, offsets.back());
+  all.faceGroups.resize(offsets.back());
+  all.faceColors.resize(offsets.back());
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    const mapping::PieceMesh& piece = pieces.pieces[p];
+    const Eigen::Vector3f colour = pieceColor(piece.id);
+    std::size_t f = offsets[p];
+    for (const auto* tags : {&piece.tags, &piece.triangleTags})
+      for (mapping::FaceTag tag : *tags) {
+        all.faceGroups[f] = int(2 * p) + (tag == mapping::FaceTag::Interface ? 1 : 0);
+        all.faceColors[f++] = colour;
+      }
+  });
+  return all;
+}
+
+// exploded.obj's points and faces: per piece a copy of its vertices moved by
+// explode * (its box centre - the model's box centre).
+void explodedView(const mapping::Pieces& pieces, const std::vector<std::vector<int>>& vertices,
+                  const std::vector<std::size_t>& offsets, double explode,
+                  std::vector<Vector3d>& points, FileFaces& faces) {
   const double inf = std::numeric_limits<double>::infinity();
   Vector3d lo = Vector3d::Constant(inf), hi = Vector3d::Constant(-inf);
-  std::size_t totalFaces = 0, totalVertices = 0;
+  std::vector<std::size_t> bases(pieces.pieces.size() + 1, 0);
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
     const mapping::PieceMesh& piece = pieces.pieces[p];
-    totalFaces += piece.faceCount();
-    totalVertices += vertices[p].size();
+    bases[p + 1] = bases[p] + vertices[p].size();
     if (piece.faceCount() > 0) {
       lo = lo.cwiseMin(piece.bboxMin);
       hi = hi.cwiseMax(piece.bboxMax);
     }
   }
   const Vector3d centre = lo.allFinite() ? boxCentre(lo, hi) : Vector3d::Zero();
-  std::vector<int> identity(pieces.points.size());
-  for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = int(i);
-  FileFaces allFaces, explodedFaces;
-  allFaces.polygons = explodedFaces.polygons = anyTriangles;
-  std::vector<Vector3d> explodedPoints;
-  using polyfab::detail::reserveLarge;
-  reserveLarge(allFaces.quads, anyTriangles ? 0 : totalFaces);
-  reserveLarge(explodedFaces.quads, anyTriangles ? 0 : totalFaces);
-  reserveLarge(explodedPoints, totalVertices);
-  io::WriteOptions all;
-  all.comment = "polyfab pieces";
-  reserveLarge(all.faceGroups, totalFaces);
-  reserveLarge(all.faceColors, totalFaces);
-  for (const auto& piece : pieces.pieces) {
-    // Skin faces in group piece_NNN, interface (cut) faces in piece_NNN_interface.
-    const int group = int(all.groupNames.size());
-    all.groupNames.push_back(pieceName(piece.id));
-    all.groupNames.push_back(pieceName(piece.id) + "_interface");
-    const Eigen::Vector3f colour = pieceColor(piece.id);
-    allFaces.append(piece, pieces.mirrored, identity);
-    for (const auto* tags : {&piece.tags, &piece.triangleTags})
-      for (mapping::FaceTag tag : *tags) {
-        all.faceGroups.push_back(group + (tag == mapping::FaceTag::Interface ? 1 : 0));
-        all.faceColors.push_back(colour);
-      }
-  }
-  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+  polyfab::detail::reserveLarge(points, bases.back());
+  points.resize(bases.back());
+  faces.resize(offsets.back());
+  RemapTables remaps([&] { return std::vector<int>(pieces.points.size(), -1); });
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
     const mapping::PieceMesh& piece = pieces.pieces[p];
-    const Vector3d shift = options.explode * (boxCentre(piece.bboxMin, piece.bboxMax) - centre);
-    const std::vector<Vector3d> pts =
-        compactPoints(pieces, vertices[p], int(explodedPoints.size()), remap, shift);
-    explodedPoints.insert(explodedPoints.end(), pts.begin(), pts.end());
-    explodedFaces.append(piece, pieces.mirrored, remap);
+    const Vector3d shift = explode * (boxCentre(piece.bboxMin, piece.bboxMax) - centre);
+    std::vector<int>& remap = remaps.local();
+    const std::vector<Vector3d> own =
+        compactPoints(pieces, vertices[p], int(bases[p]), remap, shift);
+    std::copy(own.begin(), own.end(), points.begin() + std::ptrdiff_t(bases[p]));
+    faces.fill(
+        piece, pieces.mirrored, [&](int v) { return remap[v]; }, offsets[p]);
+  });
+}
+
+}  // namespace
+
+std::vector<std::string> writePieces(const fs::path& outdir, const mapping::Pieces& pieces,
+                                     const OutputOptions& options) {
+  io::OutputFolder folder(outdir);  // removes the staging folder unless committed
+  std::size_t written = 0;
+  const bool perPiece = options.perPiece && options.format != OutputFormat::ThreeMf;
+  const std::size_t count = pieces.pieces.size(), totalFiles = (perPiece ? count : 0) + 2;
+  // Progress is reported on the calling thread, file by file in order.
+  auto done = [&](const std::string& name) {
+    ++written;
+    if (options.progress && !options.progress(double(written) / double(totalFiles), name.c_str()))
+      throw Cancelled();
+  };
+  std::vector<int> seen(pieces.points.size(), -1);
+  std::vector<std::vector<int>> vertices(count);
+  for (std::size_t p = 0; p < count; ++p)
+    vertices[p] = pieceVertices(pieces.pieces[p], seen, int(p));
+  const FaceKind kind = faceKind(pieces);
+  if (perPiece) {
+    RemapTables remaps([&] { return std::vector<int>(pieces.points.size(), -1); });
+    for (std::size_t first = 0; first < count; first += kFilesPerGroup) {
+      const std::size_t last = std::min(count, first + kFilesPerGroup);
+      tbb::parallel_for(first, last, [&](std::size_t p) {
+        writePieceFile(folder.file(pieceFileName(pieces.pieces[p].id, options.format)), pieces, p,
+                       vertices[p], kind, remaps.local());
+      });
+      for (std::size_t p = first; p < last; ++p)
+        done(pieceFileName(pieces.pieces[p].id, options.format));
+    }
   }
-  allFaces.write(folder.file(layout::kPieces), pieces.points, all);
-  done(layout::kPieces);
-  io::WriteOptions exploded = std::move(all);
+  // pieces.obj: every piece over the shared vertices; exploded.obj: per piece copies moved out.
+  const std::vector<std::size_t> offsets = faceOffsets(pieces);
+  FileFaces allFaces, explodedFaces;
+  allFaces.kind = explodedFaces.kind = kind;
+  allFaces.resize(offsets.back());
+  tbb::parallel_for(std::size_t(0), count, [&](std::size_t p) {
+    allFaces.fill(
+        pieces.pieces[p], pieces.mirrored, [](int v) { return v; }, offsets[p]);
+  });
+  std::vector<Vector3d> explodedPoints;
+  explodedView(pieces, vertices, offsets, options.explode, explodedPoints, explodedFaces);
+  const io::WriteOptions all = assemblyGroups(pieces, offsets);
+  io::WriteOptions exploded = all;
   exploded.comment = "polyfab exploded view, factor " + std::to_string(options.explode);
-  explodedFaces.write(folder.file(layout::kExploded), explodedPoints, exploded);
+  tbb::parallel_invoke(
+      [&] { allFaces.write(folder.file(layout::kPieces), pieces.points, all); },
+      [&] { explodedFaces.write(folder.file(layout::kExploded), explodedPoints, exploded); });
+  done(layout::kPieces);
   done(layout::kExploded);
   return folder.commit();
 }
