@@ -1,7 +1,10 @@
 #include "clip.h"
 
 #include <gmpxx.h>
+#include <polyfab/detail/memory.h>
 #include <polyfab/io/error.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -379,24 +382,26 @@ void PlaneClipper::clipPolygon(Polygon poly, const Support& inside, ClipFragment
   }
 }
 
+bool PlaneClipper::reachedByPlane(const std::array<int, 3>& t, std::array<int, 3>& slab) const {
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::vector<double>& planes = mPlanes[axis];
+    double lo = mPoints[t[0]][axis], hi = lo;
+    for (int v : t) lo = std::min(lo, mPoints[v][axis]), hi = std::max(hi, mPoints[v][axis]);
+    const double slack = kNearPlane * (1 + std::max(std::abs(lo), std::abs(hi)));
+    const int j = int(std::upper_bound(planes.begin(), planes.end(), lo - slack) - planes.begin());
+    slab[axis] = j;
+    if (j < int(planes.size()) && planes[j] < hi + slack) return true;
+  }
+  return false;
+}
+
 void PlaneClipper::clipTriangle(int element, const std::array<int, 3>& t,
                                 std::vector<ClipFragment>& out) {
   // Most triangles have no plane within reach on any axis (the test clipPolygon() starts
   // with): they are their own fragment, in the slab clipPolygon() would give them.
   ClipFragment whole;
   whole.element = element;
-  bool reached = false;
-  for (int axis = 0; axis < 3 && !reached; ++axis) {
-    const std::vector<double>& planes = mPlanes[axis];
-    double lo = mVertices[t[0]].point[axis], hi = lo;
-    for (int v : t)
-      lo = std::min(lo, mVertices[v].point[axis]), hi = std::max(hi, mVertices[v].point[axis]);
-    const double slack = kNearPlane * (1 + std::max(std::abs(lo), std::abs(hi)));
-    const int j = int(std::upper_bound(planes.begin(), planes.end(), lo - slack) - planes.begin());
-    reached = j < int(planes.size()) && planes[j] < hi + slack;
-    whole.slab[axis] = j;
-  }
-  if (!reached) {
+  if (!reachedByPlane(t, whole.slab)) {
     whole.polygon = {t[0], t[1], t[2]};
     out.push_back(std::move(whole));
     return;
@@ -417,6 +422,42 @@ void PlaneClipper::clipTriangle(int element, const std::array<int, 3>& t,
   ClipFragment proto;
   proto.element = element;
   clipPolygon(std::move(poly), face, proto, 0, out);
+}
+
+void PlaneClipper::clipSurface(const std::vector<std::array<int, 3>>& triangles,
+                               std::vector<ClipFragment>& out) {
+  // Which triangles a plane reaches, in parallel; those are clipped in order (the only ones
+  // that make vertices), the others placed as their own fragment in parallel.
+  const std::size_t n = triangles.size();
+  std::vector<std::array<int, 3>> slabs(n);
+  std::vector<std::uint8_t> reached(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& range) {
+    for (std::size_t t = range.begin(); t != range.end(); ++t)
+      reached[t] = reachedByPlane(triangles[t], slabs[t]);
+  });
+  std::vector<ClipFragment> cut;
+  std::vector<std::size_t> first(n + 1, 0);  // of each triangle's fragments
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::size_t before = cut.size();
+    if (reached[t]) clipTriangle(int(t), triangles[t], cut);
+    first[t + 1] = first[t] + (reached[t] ? cut.size() - before : 1);
+  }
+  const std::size_t base = out.size();
+  out.reserve(base + first[n]);
+  out.resize(base + first[n]);
+  std::size_t next = 0;
+  for (std::size_t t = 0; t < n; ++t)
+    for (std::size_t f = first[t]; reached[t] && f < first[t + 1]; ++f)
+      out[base + f] = std::move(cut[next++]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& range) {
+    for (std::size_t t = range.begin(); t != range.end(); ++t) {
+      if (reached[t]) continue;
+      ClipFragment& whole = out[base + first[t]];
+      whole.element = int(t);
+      whole.slab = slabs[t];
+      whole.polygon = {triangles[t][0], triangles[t][1], triangles[t][2]};
+    }
+  });
 }
 
 void PlaneClipper::sectionTet(int element, const std::array<int, 4>& t,
@@ -505,8 +546,7 @@ ClipResult clipTriangles(const std::vector<Eigen::Vector3d>& points,
                          const std::array<std::vector<double>, 3>& planes) {
   PlaneClipper clipper(points, planes);
   ClipResult result;
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    clipper.clipTriangle(int(t), triangles[t], result.fragments);
+  clipper.clipSurface(triangles, result.fragments);
   static_cast<ClipStats&>(result) = clipper.stats();
   result.vertices = clipper.takeVertices();
   return result;

@@ -32,8 +32,9 @@
 /// planes). A vertex on a plane is on it and never duplicated. Planes are applied per axis (x,
 /// y, z), in increasing order, and a fragment's slab per axis follows from those signs too.
 /// A polygon whose vertex signs are not those of a convex polygon keeps its crossings, so it
-/// still conforms, but is not split (ClipResult::unsplit). Serial, so the numbering does not
-/// depend on threads.
+/// still conforms, but is not split (ClipResult::unsplit). Vertices are made serially, so the
+/// numbering does not depend on threads (clipSurface() only tests and places the triangles no
+/// plane reaches in parallel).
 
 #include <gmpxx.h>
 
@@ -87,6 +88,10 @@ class PlaneClipper {
 
   /// Fragments of triangle @a t (input orientation) appended to @a out.
   void clipTriangle(int element, const std::array<int, 3>& t, std::vector<ClipFragment>& out);
+  /// clipTriangle() for every triangle t of @a triangles (element t), in order: the same
+  /// fragments and vertices; the triangles no plane reaches are found and placed in parallel.
+  void clipSurface(const std::vector<std::array<int, 3>>& triangles,
+                   std::vector<ClipFragment>& out);
   /// Every section of tet @a t by a plane strictly through it, oriented towards +axis for a
   /// positive tet (combinatorially, so inverted tets give the opposite orientation), clipped by
   /// the planes of the other axes, appended to @a out. A face of the tet lying on a plane is
@@ -114,6 +119,9 @@ class PlaneClipper {
     std::size_t operator()(const std::array<int, 7>& k) const;
   };
 
+  /// Whether a plane is within reach of triangle @a t on some axis (the test clipPolygon()
+  /// starts with); if not, the triangle is its own fragment, in @a slab.
+  bool reachedByPlane(const std::array<int, 3>& t, std::array<int, 3>& slab) const;
   int sign(int v, int axis, int plane) const;
   double edgeParameter(int a, int b, int axis, int plane) const;
   mpq_class exactEdgeParameter(int a, int b, int code) const;

@@ -189,8 +189,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   };
 
   std::vector<ClipFragment> frags;
-  for (std::size_t t = 0; t < polycube.triangles.size(); ++t)
-    clipper.clipTriangle(int(t), polycube.triangles[t], frags);
+  clipper.clipSurface(polycube.triangles, frags);
   std::vector<int> skinPieces(frags.size());
   tbb::parallel_for(std::size_t(0), frags.size(), [&](std::size_t f) {
     skinPieces[f] =

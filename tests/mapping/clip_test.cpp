@@ -318,4 +318,44 @@ TEST(Clip, PlanesCrossingAnEdgeARoundingApartAreTwoVertices) {
   EXPECT_NEAR(area, whole, 1e-12 * whole);
 }
 
+// clipSurface() (the triangles no plane reaches tested and placed in parallel) against
+// clipTriangle() one triangle after another: the same fragments and the same vertex pool, bit
+// for bit, on a jittered grid large enough to be split among threads.
+TEST(Clip, SurfaceIsTheSerialClippingBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  const int n = 160;
+  Points points;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x)
+      points.emplace_back(x / 8.0 + (x % 3 ? jitter(rng) / 8 : 0), y / 8.0, jitter(rng));
+  Triangles tris;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const int a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
+      tris.push_back({a, b, d});
+      tris.push_back({a, d, c});
+    }
+  const Planes planes{{{2.0, 7.5, 13.25}, {5.0, 11.0}, {0.0}}};
+  polyfab::mapping::detail::PlaneClipper serial(points, planes), surface(points, planes);
+  std::vector<polyfab::mapping::detail::ClipFragment> one, all;
+  for (std::size_t t = 0; t < tris.size(); ++t) serial.clipTriangle(int(t), tris[t], one);
+  surface.clipSurface(tris, all);
+  ASSERT_EQ(all.size(), one.size());
+  ASSERT_GT(one.size(), tris.size()) << "some triangles are cut";
+  for (std::size_t f = 0; f < one.size(); ++f) {
+    EXPECT_EQ(all[f].element, one[f].element) << f;
+    EXPECT_EQ(all[f].slab, one[f].slab) << f;
+    EXPECT_EQ(all[f].polygon, one[f].polygon) << f;
+  }
+  ASSERT_EQ(surface.vertices().size(), serial.vertices().size());
+  for (std::size_t v = 0; v < serial.vertices().size(); ++v) {
+    const auto &a = surface.vertices()[v], &b = serial.vertices()[v];
+    EXPECT_TRUE(a.point == b.point && a.source == b.source && a.weight == b.weight &&
+                a.planes == b.planes)
+        << v;
+  }
+  EXPECT_EQ(surface.stats().cutElements, serial.stats().cutElements);
+}
+
 }  // namespace
