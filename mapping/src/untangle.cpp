@@ -5,6 +5,9 @@
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
 #include <polyfab/detail/rows.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -69,8 +72,12 @@ constexpr std::size_t kMaxPrograms = 4096;
 
 class Untangler {
  public:
-  Untangler(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube)
-      : mPoints(polycube.points), mFree(polycube.points.size(), {{true, true, true}}) {
+  explicit Untangler(const vdbcore::SnappedPolycube& polycube) : mPoints(polycube.points) {}
+
+  /// The charted triangles and the tets as elements.
+  void addElements(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
+    mFree.assign(polycube.points.size(), {{true, true, true}});
+    mElements.reserve(polycube.triangles.size() + pair.tets.size());
     for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
       const auto& tri = polycube.triangles[t];
       if (polycube.trianglePlane[t] < 0) continue;
@@ -119,11 +126,18 @@ class Untangler {
   /// without relaxation on a tie).
   Untangled run(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
     const std::vector<Vector3d>& snapped = polycube.points;
-    remeasure();
-    const std::size_t before = countTurned();
+    // The re-embedding reads only the polycube and moves nothing when nothing is turned (it
+    // tests the charted triangles as measure() does), so it runs on mPoints beside the
+    // elements, their measures at the snapped points and the incidence rows.
+    std::size_t before = 0;
+    tbb::parallel_invoke([&] { reembedFolds(pair, polycube, mPoints); },
+                         [&] {
+                           addElements(pair, polycube);
+                           remeasure(snapped);
+                           before = countTurned();
+                           if (before > 0) connect(pair, polycube);
+                         });
     if (before == 0) return result(snapped, before);
-    connect(pair, polycube);
-    reembedFolds(pair, polycube, mPoints);
     const std::vector<Vector3d> start = mPoints;
     remeasure();
     mPrograms = std::min<std::size_t>(kMaxPrograms, 4 * before + 64);
@@ -172,10 +186,14 @@ class Untangler {
     }
   }
 
-  void remeasure() {
+  void remeasure() { remeasure(mPoints); }
+  void remeasure(const std::vector<Vector3d>& P) {
     mTurned.assign(mElements.size(), 0);
-    for (std::size_t e = 0; e < mElements.size(); ++e)
-      mTurned[e] = !(measure(mElements[e], mPoints) > 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mElements.size(), 16384),
+                      [&](const auto& range) {
+                        for (std::size_t e = range.begin(); e != range.end(); ++e)
+                          mTurned[e] = !(measure(mElements[e], P) > 0);
+                      });
   }
 
   void refresh(int v) {
@@ -337,7 +355,7 @@ bool Untangler::relocate(int v) {
 }  // namespace
 
 Untangled untangle(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
-  return Untangler(pair, polycube).run(pair, polycube);
+  return Untangler(polycube).run(pair, polycube);
 }
 
 }  // namespace polyfab::mapping::detail

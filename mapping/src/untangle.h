@@ -23,7 +23,8 @@
 ///    turns nothing back;
 ///  - the same after a Jacobi relaxation of the turned elements' vertices and their neighbours
 ///    (the folds along polycube edges of real data are many vertices wide).
-/// Serial and deterministic.
+/// Deterministic: the vertex moves are serial; only the measures, and the re-embedding beside
+/// the incidence rows, run in parallel.
 
 #include <polyfab/vdbcore/pair.h>
 #include <polyfab/vdbcore/snap.h>
