@@ -1,5 +1,8 @@
 #include "stitch.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -156,9 +159,8 @@ bool closeJunction(const Hole& hole, Pieces& pieces) {
       if (it == runs.end()) return false;
       const auto back = std::find_if(it->second.begin(), it->second.end(),
                                      [&](const Run& r) { return r.partner == a; });
-      if (back == it->second.end() ||
-          !std::equal(run.vertices.begin(), run.vertices.end(), back->vertices.rbegin(),
-                      back->vertices.rend()))
+      if (back == it->second.end() || !std::equal(run.vertices.begin(), run.vertices.end(),
+                                                  back->vertices.rbegin(), back->vertices.rend()))
         return false;
     }
   // One fan per pair, over a's run closed by the chord back to its start (none where the run is
@@ -179,7 +181,8 @@ std::size_t closeHoles(const std::vector<std::pair<Edge, int>>& open, Pieces& pi
     while (parent.at(v) != v) v = parent[v] = parent.at(parent[v]);
     return v;
   };
-  for (const auto& [e, p] : open) parent.emplace(e.first, e.first), parent.emplace(e.second, e.second);
+  for (const auto& [e, p] : open)
+    parent.emplace(e.first, e.first), parent.emplace(e.second, e.second);
   for (const auto& [e, p] : open) parent[find(e.first)] = find(e.second);
   std::map<int, Hole> holes;
   std::set<int> unmatched;
@@ -213,18 +216,24 @@ std::size_t closeHoles(const std::vector<std::pair<Edge, int>>& open, Pieces& pi
 std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces) {
   const auto& L = pieces.exactLatticePoints;
   std::vector<std::uint8_t> onPlane(L.size(), 0);
-  for (std::size_t v = 0; v < L.size(); ++v)
-    for (int a = 0; a < 3; ++a)
-      if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, L.size(), 16384), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v)
+      for (int a = 0; a < 3; ++a)
+        if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
+  });
   // Seam edges: both ends on one cut plane (so v -> u too).
   const auto seam = [&](int u, int v) {
     for (int a = 0; a < 3; ++a)
       if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
     return false;
   };
+  // Each piece's open seam edges in parallel, gathered in piece order.
+  std::vector<std::vector<Edge>> pieceOpen(pieces.pieces.size());
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(),
+                    [&](std::size_t p) { pieceOpen[p] = openEdges(pieces.pieces[p], seam); });
   std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    for (const Edge& e : openEdges(pieces.pieces[p], seam)) open.push_back({e, int(p)});
+    for (const Edge& e : pieceOpen[p]) open.push_back({e, int(p)});
   if (open.empty()) return 0;
   std::sort(open.begin(), open.end());
   // Seams per piece pair (a < b), as a's edges.

@@ -28,8 +28,9 @@
 /// be one loop that runs from one junction vertex to the other beside one piece and back beside
 /// another, the same two junction vertices for all: each pair of pieces then shares one fan over
 /// its part of the hole closed by the chord between the junction vertices, so each piece's fans
-/// close its hole and the chord lies inside it. Other holes are left as they are. Serial and
-/// deterministic.
+/// close its hole and the chord lies inside it. Other holes are left as they are.
+/// Deterministic: the pieces' open seam edges are found in parallel and gathered in piece
+/// order, the rest is serial.
 
 #include <polyfab/mapping/pieces.h>
 
