@@ -28,21 +28,22 @@ int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {
   return it != planes[a].end() && *it == x ? int(it - planes[a].begin()) : -1;
 }
 
-// Boundary edges of every piece's skin, per cut plane they lie on (undirected, sorted).
+// Boundary edges of every piece's skin, per cut plane they lie on (undirected, sorted). Each
+// piece's are found in parallel; the sets do not depend on the order they are gathered in.
 std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
-  std::map<PlaneKey, std::set<std::array<int, 2>>> out;
   const auto& L = pieces.exactLatticePoints;
-  // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
-  std::vector<std::array<int, 2>> directed;
   auto onPlane = [&](int u, int v) {
     for (int a = 0; a < 3; ++a)
       if (L[u][a] == L[v][a] && planeOf(planes, a, L[u][a]) >= 0) return true;
     return false;
   };
-  for (const PieceMesh& mesh : pieces.pieces) {
-    directed.clear();
-    for (const auto& t : mesh.triangles)
+  using Found = std::vector<std::pair<PlaneKey, std::array<int, 2>>>;
+  std::vector<Found> found(pieces.pieces.size());
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
+    std::vector<std::array<int, 2>> directed;
+    for (const auto& t : pieces.pieces[p].triangles)
       for (int k = 0; k < 3; ++k)
         if (onPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
     std::sort(directed.begin(), directed.end());
@@ -53,10 +54,13 @@ std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
       for (int a = 0; a < 3; ++a) {
         if (L[e[0]][a] != L[e[1]][a]) continue;
         const int j = planeOf(planes, a, L[e[0]][a]);
-        if (j >= 0) out[{a, j}].insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+        if (j >= 0) found[p].push_back({{a, j}, {std::min(e[0], e[1]), std::max(e[0], e[1])}});
       }
     }
-  }
+  });
+  std::map<PlaneKey, std::set<std::array<int, 2>>> out;
+  for (const Found& piece : found)
+    for (const auto& [key, edge] : piece) out[key].insert(edge);
   return out;
 }
 
