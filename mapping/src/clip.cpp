@@ -34,7 +34,11 @@ std::size_t PlaneClipper::KeyHash::operator()(const std::array<int, 7>& k) const
 
 PlaneClipper::PlaneClipper(const std::vector<Eigen::Vector3d>& points,
                            const std::array<std::vector<double>, 3>& planes)
-    : mPoints(points), mPlanes(planes), mVertices(points.size()) {
+    : mPoints(points), mPlanes(planes) {
+  // Room for the new vertices too (a quarter more, untouched until used), so the first of
+  // them does not copy the whole pool.
+  mVertices.reserve(points.size() + points.size() / 4 + 64);
+  mVertices.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     mVertices[i].point = points[i];
     mVertices[i].source[0] = int(i);

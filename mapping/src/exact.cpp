@@ -203,6 +203,20 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
       skinPieces);
   pieces.exact.unlabelled = orphans.orphans;
   pieces.exact.dropped = orphans.dropped;
+  // Each piece's skin triangles counted first: its arrays are sized once (with room for the
+  // interfaces, untouched until used) instead of doubling through fresh memory.
+  std::vector<std::size_t> skinCount(pieces.pieces.size(), 0);
+  for (std::size_t f = 0; f < frags.size(); ++f)
+    if (skinPieces[f] >= 0 && frags[f].polygon.size() >= 3)
+      skinCount[std::size_t(skinPieces[f])] += frags[f].polygon.size() - 2;
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+    PieceMesh& mesh = pieces.pieces[p];
+    const std::size_t room = skinCount[p] + skinCount[p] / 4 + 256;
+    mesh.triangles.reserve(room);
+    mesh.triangleTags.reserve(room);
+    mesh.triangleNeighbours.reserve(room);
+    mesh.triangleSources.reserve(room);
+  }
   for (std::size_t f = 0; f < frags.size(); ++f)
     addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);
   pieces.exact.cutTriangles = clipper.stats().cutElements;
@@ -242,6 +256,11 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   // Number the used vertices in order of first use (piece by piece, face by face).
   std::vector<ClipVertex> vertices = clipper.takeVertices();
   std::vector<int> remap(vertices.size(), -1);
+  // At most every clip vertex, and the interfaces' own (untouched until used).
+  const std::size_t room = vertices.size() + vertices.size() / 8 + 256;
+  pieces.points.reserve(room);
+  pieces.exactLatticePoints.reserve(room);
+  pieces.onSkin.reserve(room);
   for (PieceMesh& mesh : pieces.pieces)
     for (auto& t : mesh.triangles)
       for (int& v : t) {
