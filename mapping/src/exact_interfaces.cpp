@@ -2,11 +2,13 @@
 
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/interfaces.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -33,9 +35,15 @@ int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {
 std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
   const auto& L = pieces.exactLatticePoints;
+  std::vector<std::uint8_t> bits(L.size(), 0);  // bit a: coordinate a is a cut plane
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, L.size(), 16384), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v)
+      for (int a = 0; a < 3; ++a)
+        if (planeOf(planes, a, L[v][a]) >= 0) bits[v] |= std::uint8_t(1 << a);
+  });
   auto onPlane = [&](int u, int v) {
     for (int a = 0; a < 3; ++a)
-      if (L[u][a] == L[v][a] && planeOf(planes, a, L[u][a]) >= 0) return true;
+      if ((bits[u] >> a & 1) && L[u][a] == L[v][a]) return true;
     return false;
   };
   using Found = std::vector<std::pair<PlaneKey, std::array<int, 2>>>;

@@ -2,6 +2,7 @@
 
 #include <polyfab/detail/rows.h>
 #include <polyfab/detail/union_find.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -51,14 +52,20 @@ class Surface {
         for (int v : T[t]) put(v, int(t));
     });
     // Each edge once, from its lower-numbered triangle; only edges of exactly two triangles.
-    for (std::size_t t = 0; t < T.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const int u = T[t][k], v = T[t][(k + 1) % 3];
-        int other = -1, count = 0;
-        for (int s : mAround[u])
-          if (s != int(t) && (T[s][0] == v || T[s][1] == v || T[s][2] == v)) other = s, ++count;
-        if (count == 1 && other > int(t)) mEdges.push_back({key(u, v), int(t), other});
-      }
+    // Blocks of triangles in parallel, joined in triangle order.
+    constexpr std::size_t kBlock = 16384;
+    std::vector<std::vector<Edge>> blocks((T.size() + kBlock - 1) / kBlock);
+    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
+      for (std::size_t t = b * kBlock; t < std::min(T.size(), (b + 1) * kBlock); ++t)
+        for (int k = 0; k < 3; ++k) {
+          const int u = T[t][k], v = T[t][(k + 1) % 3];
+          int other = -1, count = 0;
+          for (int s : mAround[u])
+            if (s != int(t) && (T[s][0] == v || T[s][1] == v || T[s][2] == v)) other = s, ++count;
+          if (count == 1 && other > int(t)) blocks[b].push_back({key(u, v), int(t), other});
+        }
+    });
+    for (const auto& block : blocks) mEdges.insert(mEdges.end(), block.begin(), block.end());
   }
 
   struct Edge {
