@@ -1,5 +1,5 @@
-#include <polyfab/io/error.h>
 #include <polyfab/examples/examples.h>
+#include <polyfab/io/error.h>
 #include <polyfab/vdbcore/pair.h>
 
 #include <cmath>
@@ -74,6 +74,20 @@ TEST(Pair, GarbledFileNamesFileAndLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 4);
     EXPECT_NE(std::string(e.what()).find("garbled_polycube.obj:4"), std::string::npos) << e.what();
+  }
+}
+
+// The two files are read side by side; with both bad, the error is the model's, every time.
+TEST(Pair, BothFilesBadNamesTheModelFirst) {
+  for (int run = 0; run < 20; ++run) {
+    try {
+      loadPair(pairFile("garbled_polycube.obj"), pairFile("no_such_file.obj"));
+      FAIL() << "no error";
+    } catch (const polyfab::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("garbled_polycube.obj"), std::string::npos) << e.what();
+    } catch (const IoError& e) {
+      FAIL() << "the polycube's error came first: " << e.what();
+    }
   }
 }
 

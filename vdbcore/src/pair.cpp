@@ -5,11 +5,13 @@
 #include <polyfab/vdbcore/pair.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -380,8 +382,27 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
 }
 
 MeshPair loadPair(const std::filesystem::path& model, const std::filesystem::path& polycube) {
-  io::Mesh m = io::readMesh(model);
-  io::Mesh p = io::readMesh(polycube);
+  // The two files side by side (each reader is parallel too, but its opening, merging and
+  // freeing are not); a failure is reported as a serial read would: the model's first.
+  io::Mesh m, p;
+  std::exception_ptr modelError, polycubeError;
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          m = io::readMesh(model);
+        } catch (...) {
+          modelError = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          p = io::readMesh(polycube);
+        } catch (...) {
+          polycubeError = std::current_exception();
+        }
+      });
+  if (modelError) std::rethrow_exception(modelError);
+  if (polycubeError) std::rethrow_exception(polycubeError);
   MeshPair pair = makePair(m, p, model.string(), polycube.string());
   // What the readers ignored comes first: it is about the files, the repairs about the pair.
   std::vector<std::string> warnings = std::move(m.warnings);
