@@ -103,10 +103,16 @@ class Untangler {
   /// The incidence rows (only once some element is turned).
   void connect(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
     const std::size_t n = mPoints.size();
+    tbb::parallel_invoke([&] { buildIncidence(n); }, [&] { buildNeighbours(n, pair, polycube); });
+  }
+  void buildIncidence(std::size_t n) {
     mIncident.build(n, [&](auto&& put) {
       for (std::size_t id = 0; id < mElements.size(); ++id)
         for (int k = 0; k < mElements[id].n; ++k) put(mElements[id].v[k], {int(id), k});
     });
+  }
+  void buildNeighbours(std::size_t n, const vdbcore::MeshPair& pair,
+                       const vdbcore::SnappedPolycube& polycube) {
     mNeighbours.build(n, [&](auto&& put) {
       for (const auto& tri : polycube.triangles)
         for (int k = 0; k < 3; ++k) {
