@@ -5,6 +5,7 @@
 #include <polyfab/io/error.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -441,13 +442,21 @@ void PlaneClipper::clipSurface(const std::vector<std::array<int, 3>>& triangles,
   });
   std::vector<ClipFragment> cut;
   std::vector<std::size_t> first(n + 1, 0);  // of each triangle's fragments
-  for (std::size_t t = 0; t < n; ++t) {
-    const std::size_t before = cut.size();
-    if (reached[t]) clipTriangle(int(t), triangles[t], cut);
-    first[t + 1] = first[t] + (reached[t] ? cut.size() - before : 1);
-  }
   const std::size_t base = out.size();
-  out.reserve(base + first[n]);
+  // The output is sized for one fragment per triangle (with room for the cuts' extra ones,
+  // untouched until used) beside the clipping, then to its true size.
+  tbb::parallel_invoke(
+      [&] {
+        out.reserve(base + n + n / 16 + 1024);
+        out.resize(base + n);
+      },
+      [&] {
+        for (std::size_t t = 0; t < n; ++t) {
+          const std::size_t before = cut.size();
+          if (reached[t]) clipTriangle(int(t), triangles[t], cut);
+          first[t + 1] = first[t] + (reached[t] ? cut.size() - before : 1);
+        }
+      });
   out.resize(base + first[n]);
   std::size_t next = 0;
   for (std::size_t t = 0; t < n; ++t)
