@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -67,6 +68,23 @@ bool sameVertexSet(const std::vector<int>& a, const std::vector<int>& b) {
   insertionSort(x);
   insertionSort(y);
   return std::equal(x.begin(), x.begin() + std::ptrdiff_t(n), y.begin());
+}
+
+// Run @a first and @a second side by side; a failure is reported as when run one after the
+// other: the first's.
+template <class First, class Second>
+void bothInOrder(const First& first, const Second& second) {
+  std::exception_ptr firstError, secondError;
+  auto guarded = [](const auto& f, std::exception_ptr& error) {
+    try {
+      f();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  };
+  tbb::parallel_invoke([&] { guarded(first, firstError); }, [&] { guarded(second, secondError); });
+  if (firstError) std::rethrow_exception(firstError);
+  if (secondError) std::rethrow_exception(secondError);
 }
 
 void checkIndicesAndPoints(const io::Mesh& m, const std::string& name) {
@@ -178,10 +196,16 @@ void surfaceTopology(const std::vector<std::array<int, 3>>& tris, std::size_t nP
 }
 
 std::vector<std::array<int, 3>> fanFaces(const std::vector<std::vector<int>>& faces) {
-  std::vector<std::array<int, 3>> tris;
-  tris.reserve(faces.size() * 2);
-  for (const auto& f : faces)
-    for (std::size_t i = 1; i + 1 < f.size(); ++i) tris.push_back({f[0], f[i], f[i + 1]});
+  std::vector<std::size_t> first(faces.size() + 1, 0);  // of each face's triangles
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    first[f + 1] = first[f] + (faces[f].size() > 2 ? faces[f].size() - 2 : 0);
+  std::vector<std::array<int, 3>> tris(first.back());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces.size(), 16384),
+                    [&](const auto& range) {
+                      for (std::size_t f = range.begin(); f != range.end(); ++f)
+                        for (std::size_t i = 1; i + 1 < faces[f].size(); ++i)
+                          tris[first[f] + i - 1] = {faces[f][0], faces[f][i], faces[f][i + 1]};
+                    });
   return tris;
 }
 
@@ -281,8 +305,8 @@ std::vector<std::array<int, 4>> splitIntoTets(const io::Mesh& mesh) {
 
 MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::string& modelName,
                   const std::string& polycubeName) {
-  checkIndicesAndPoints(model, modelName);
-  checkIndicesAndPoints(polycube, polycubeName);
+  bothInOrder([&] { checkIndicesAndPoints(model, modelName); },
+              [&] { checkIndicesAndPoints(polycube, polycubeName); });
   const std::string both = modelName + " and " + polycubeName;
   if (model.points.size() != polycube.points.size())
     throw InputError("", 0,
@@ -314,8 +338,12 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
     std::sort(e.begin(), e.end());
     return e;
   };
-  bool sameOrder = true;
-  for (std::size_t i = 0; i < pe.size() && sameOrder; ++i) sameOrder = sameVertexSet(me[i], pe[i]);
+  std::atomic<bool> differ{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pe.size(), 16384), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end() && !differ; ++i)
+      if (!sameVertexSet(me[i], pe[i])) differ = true;
+  });
+  const bool sameOrder = !differ;
   if (!sameOrder) {
     std::map<std::vector<int>, int> modelSet;
     for (const auto& e : me) modelSet[sorted(e)]++;
@@ -383,32 +411,17 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
 
 MeshPair loadPair(const std::filesystem::path& model, const std::filesystem::path& polycube) {
   // The two files side by side (each reader is parallel too, but its opening, merging and
-  // freeing are not); a failure is reported as a serial read would: the model's first.
+  // freeing are not).
   io::Mesh m, p;
-  std::exception_ptr modelError, polycubeError;
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          m = io::readMesh(model);
-        } catch (...) {
-          modelError = std::current_exception();
-        }
-      },
-      [&] {
-        try {
-          p = io::readMesh(polycube);
-        } catch (...) {
-          polycubeError = std::current_exception();
-        }
-      });
-  if (modelError) std::rethrow_exception(modelError);
-  if (polycubeError) std::rethrow_exception(polycubeError);
+  bothInOrder([&] { m = io::readMesh(model); }, [&] { p = io::readMesh(polycube); });
   MeshPair pair = makePair(m, p, model.string(), polycube.string());
   // What the readers ignored comes first: it is about the files, the repairs about the pair.
   std::vector<std::string> warnings = std::move(m.warnings);
   warnings.insert(warnings.end(), p.warnings.begin(), p.warnings.end());
   warnings.insert(warnings.end(), pair.report.warnings.begin(), pair.report.warnings.end());
   pair.report.warnings = std::move(warnings);
+  // Millions of small face vectors each: freed side by side too.
+  tbb::parallel_invoke([&] { m = io::Mesh(); }, [&] { p = io::Mesh(); });
   pair.modelPath = model.string();
   pair.polycubePath = polycube.string();
   return pair;
