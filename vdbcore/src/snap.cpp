@@ -52,25 +52,29 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
   const auto& P = pair.polycubePoints;
   const auto& T = pair.boundary;
   const std::size_t n = T.size();
-  std::vector<int> dir(n, -1);  // axis*2 + (sign<0)
+  std::vector<int> dir(n, -1);  // axis*2 + (sign<0); -2 for unaligned until summed
   std::vector<double> area(n, 0);
-  for (std::size_t t = 0; t < n; ++t) {
-    Eigen::Vector3d nrm = (P[T[t][1]] - P[T[t][0]]).cross(P[T[t][2]] - P[T[t][0]]);
-    area[t] = 0.5 * nrm.norm();
-    unaligned.totalArea += area[t];
-    if (!(area[t] > 0)) continue;
-    int axis;
-    nrm.cwiseAbs().maxCoeff(&axis);
-    if (std::abs(nrm[axis]) < kAlignedCosine * 2 * area[t]) {
-      unaligned.count++;
-      unaligned.area += area[t];
-      if (area[t] > unaligned.worstArea) {
-        unaligned.worstArea = area[t];
-        unaligned.worst = int(t);
-      }
-      continue;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const auto& range) {
+    for (std::size_t t = range.begin(); t != range.end(); ++t) {
+      Eigen::Vector3d nrm = (P[T[t][1]] - P[T[t][0]]).cross(P[T[t][2]] - P[T[t][0]]);
+      area[t] = 0.5 * nrm.norm();
+      if (!(area[t] > 0)) continue;
+      int axis;
+      nrm.cwiseAbs().maxCoeff(&axis);
+      dir[t] = std::abs(nrm[axis]) < kAlignedCosine * 2 * area[t] ? -2 : axis * 2 + (nrm[axis] < 0);
     }
-    dir[t] = axis * 2 + (nrm[axis] < 0 ? 1 : 0);
+  });
+  // The sums in triangle order, as one pass made them.
+  for (std::size_t t = 0; t < n; ++t) {
+    unaligned.totalArea += area[t];
+    if (dir[t] != -2) continue;
+    dir[t] = -1;
+    unaligned.count++;
+    unaligned.area += area[t];
+    if (area[t] > unaligned.worstArea) {
+      unaligned.worstArea = area[t];
+      unaligned.worst = int(t);
+    }
   }
   // Triangles sharing an edge with the same direction are one chart. Half-edges bucketed by
   // their smaller vertex (counting sort) as (larger vertex, triangle), each bucket sorted: the
@@ -120,8 +124,9 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
     charts[rootChart[r]].triangles.push_back(int(t));
   }
   // Plane of a chart: area-weighted median of its triangles' centroid coordinates, robust to
-  // the few sliver triangles that straddle a polycube edge.
-  for (auto& c : charts) {
+  // the few sliver triangles that straddle a polycube edge. Charts in parallel.
+  tbb::parallel_for(std::size_t(0), charts.size(), [&](std::size_t id) {
+    Chart& c = charts[id];
     std::vector<std::pair<double, double>> samples;
     for (int t : c.triangles) {
       double coord = (P[T[t][0]][c.axis] + P[T[t][1]][c.axis] + P[T[t][2]][c.axis]) / 3.0;
@@ -144,7 +149,7 @@ std::vector<Chart> buildCharts(const MeshPair& pair, std::vector<int>& triangleC
         break;
       }
     }
-  }
+  });
   return charts;
 }
 
