@@ -42,6 +42,16 @@ class TextOut {
     mText += text;
     return *this;
   }
+  /// Append a formatted block: with a sink, written to it straight after the buffered text
+  /// (no copy into the buffer), else appended.
+  void block(std::string_view text) {
+    if (!mSink) {
+      mText += text;
+      return;
+    }
+    flush();
+    mSink->write(text.data(), static_cast<std::streamsize>(text.size()));
+  }
   TextOut& operator<<(char c) {
     mText += c;
     return *this;
@@ -111,10 +121,7 @@ void formatLines(TextOut& out, std::size_t count, const Line& line) {
       const std::size_t begin = first + b * kBlock, end = std::min(count, begin + kBlock);
       for (std::size_t i = begin; i < end; ++i) line(part, i);
     });
-    for (std::size_t b = 0; b < blocks; ++b) {
-      out << std::string_view(parts[b].str());
-      out.spill();
-    }
+    for (std::size_t b = 0; b < blocks; ++b) out.block(parts[b].str());
   }
 }
 
