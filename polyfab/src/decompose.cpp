@@ -2,11 +2,11 @@
 #include <polyfab/io/enum_names.h>
 #include <polyfab/io/mesh_io.h>
 #include <polyfab/polyfab.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <chrono>
-#include <unordered_map>
 
 namespace polyfab {
 
@@ -45,8 +45,10 @@ void checkOptions(const Options& o) {
 }
 
 /// Piece @a index of the mapped pieces as its own compact triangle mesh (quads split along
-/// their 0-2 diagonal, faces flipped for a mirrored map so that every piece is outward).
-Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
+/// their 0-2 diagonal, faces flipped for a mirrored map so that every piece is outward), its
+/// vertices in order of first use. @a local: one entry per mapped point, -1 on entry and on
+/// return (a table reused across pieces).
+Piece compactPiece(const mapping::Pieces& mapped, std::size_t index, std::vector<int>& local) {
   const mapping::PieceMesh& m = mapped.pieces[index];
   Piece p;
   p.id = m.id;
@@ -57,12 +59,15 @@ Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
   p.bboxMin = m.bboxMin;
   p.bboxMax = m.bboxMax;
   p.volume = m.volume;
-  std::unordered_map<int, int> local;
-  local.reserve(m.quads.size() + m.triangles.size());
+  std::vector<int> globals;  // the piece's vertices, to reset @a local
   auto vertex = [&](int global) {
-    auto [it, inserted] = local.emplace(global, int(p.vertices.size()));
-    if (inserted) p.vertices.push_back(mapped.points[std::size_t(global)]);
-    return it->second;
+    int& id = local[std::size_t(global)];
+    if (id < 0) {
+      id = int(p.vertices.size());
+      p.vertices.push_back(mapped.points[std::size_t(global)]);
+      globals.push_back(global);
+    }
+    return id;
   };
   p.triangles.reserve(2 * m.quads.size() + m.triangles.size());
   p.tags.reserve(2 * m.quads.size() + m.triangles.size());
@@ -86,6 +91,7 @@ Piece compactPiece(const mapping::Pieces& mapped, std::size_t index) {
                                           : std::array<int, 3>{a, b, c});
     p.tags.push_back(m.triangleTags[f]);
   }
+  for (int global : globals) local[std::size_t(global)] = -1;
   return p;
 }
 
@@ -106,8 +112,11 @@ void checkPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> k
 /// Each mapped piece as its own mesh, checked, then the print plan where one is asked for.
 void finishPieces(Result& r, const Options& o, std::vector<mapping::PieceCheck> checks = {}) {
   r.pieces.resize(r.mapped.pieces.size());
-  tbb::parallel_for(std::size_t(0), r.pieces.size(),
-                    [&](std::size_t i) { r.pieces[i] = compactPiece(r.mapped, i); });
+  tbb::enumerable_thread_specific<std::vector<int>> tables(
+      [&] { return std::vector<int>(r.mapped.points.size(), -1); });
+  tbb::parallel_for(std::size_t(0), r.pieces.size(), [&](std::size_t i) {
+    r.pieces[i] = compactPiece(r.mapped, i, tables.local());
+  });
   checkPieces(r, o, std::move(checks));
   r.reached = Stage::Pieces;
   if (o.print)
