@@ -62,6 +62,40 @@ class TextOut {
   TextOut& operator<<(double value) { return number(value); }
   TextOut& operator<<(float value) { return number(value); }
   TextOut& point(const Eigen::Vector3d& p) { return *this << p[0] << ' ' << p[1] << ' ' << p[2]; }
+  /// The OBJ line "v x y z" of @a p: the bytes of `<< "v " .point(p) << '\n'`, composed on
+  /// the stack and appended once.
+  void vertexLine(const Eigen::Vector3d& p) {
+    char buffer[4 + 3 * 32];
+    char* at = buffer;
+    *at++ = 'v';
+    for (int axis = 0; axis < 3; ++axis) {
+      *at++ = ' ';
+      at = std::to_chars(at, buffer + sizeof buffer, p[axis]).ptr;
+    }
+    *at++ = '\n';
+    mText.append(buffer, at);
+  }
+  /// The OBJ line "f a b c ..." of a face (1-based): the bytes of `<< 'f'`, `<< ' ' << v + 1`
+  /// per vertex, `<< '\n'`, composed on the stack and appended once (faces of up to 16).
+  template <class Face>
+  void faceLine(const Face& face) {
+    constexpr std::size_t kMost = 16;
+    if (face.size() > kMost) {
+      *this << 'f';
+      for (int v : face) *this << ' ' << v + 1;
+      *this << '\n';
+      return;
+    }
+    char buffer[2 + kMost * 12];
+    char* at = buffer;
+    *at++ = 'f';
+    for (int v : face) {
+      *at++ = ' ';
+      at = std::to_chars(at, buffer + sizeof buffer, v + 1).ptr;
+    }
+    *at++ = '\n';
+    mText.append(buffer, at);
+  }
   std::string& str() { return mText; }
 
  private:
@@ -231,16 +265,13 @@ void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points, 
   writeStreamed(path, false, [&](TextOut& out) {
     commentLines(out, options.comment, "# ");
     if (!mtllib.empty()) out << "mtllib " << mtllib << '\n';
-    formatLines(out, points.size(),
-                [&](TextOut& o, std::size_t i) { (o << "v ").point(points[i]) << '\n'; });
+    formatLines(out, points.size(), [&](TextOut& o, std::size_t i) { o.vertexLine(points[i]); });
     formatLines(out, faces.size(), [&](TextOut& o, std::size_t i) {
       if (groups && (i == 0 || faceGroupName(options, i) != faceGroupName(options, i - 1)))
         o << "g " << groupName(faceGroupName(options, i)) << '\n';
       if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
         o << "usemtl color" << material[i] << '\n';
-      o << 'f';
-      for (int v : faces[i]) o << ' ' << v + 1;
-      o << '\n';
+      o.faceLine(faces[i]);
     });
   });
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -698,6 +699,47 @@ TEST(Io, QuadWriterAndGroupIndicesGiveTheSameBytesOverManyChunks) {
     }
   }
   EXPECT_EQ(readText(dir / "named" / "out.mtl"), readText(dir / "indexed" / "out.mtl"));
+}
+
+// The OBJ writer composes each `v` and `f` line at once (faces of more than 16 vertices token
+// by token): against the text built here token by token with std::to_chars, shortest
+// round-trip doubles of every kind and faces of 3 to 20 vertices, over several MB.
+TEST(Io, ObjLinesAreTheTokenByTokenText) {
+  std::vector<Eigen::Vector3d> points;
+  const double specials[] = {0.0,     -0.0,   1.0,      -1.5,  1e-300, 4.9e-324,
+                             1.7e308, 123456, 1.0 / 3., -2e-7, 1e16,   0.1};
+  for (int i = 0; i < 90000; ++i)
+    points.emplace_back(specials[i % 12] * (i % 5 ? 1 : -1), std::sqrt(double(i)) * 1e-3 - 7,
+                        i / 7.0 + (i % 3 ? 1e-12 : 0));
+  Faces faces;
+  for (int i = 0; i + 20 < int(points.size()); i += 3) {
+    std::vector<int> f;
+    for (int k = 0; k < 3 + i % 18; ++k) f.push_back(i + k);
+    faces.push_back(f);
+  }
+  std::string expected = "# lines\n";
+  auto number = [&](auto value) {
+    char buffer[64];
+    expected.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+  };
+  for (const auto& p : points) {
+    expected += "v";
+    for (int a = 0; a < 3; ++a) expected += ' ', number(p[a]);
+    expected += '\n';
+  }
+  for (const auto& f : faces) {
+    expected += 'f';
+    for (int v : f) expected += ' ', number(v + 1);
+    expected += '\n';
+  }
+  TempDir dir;
+  WriteOptions options;
+  options.comment = "lines";
+  writeMesh(dir / "lines.obj", points, faces, options);
+  const std::string got = readText(dir / "lines.obj");
+  ASSERT_GT(got.size(), std::size_t(3) << 20);
+  const auto differ = std::mismatch(got.begin(), got.end(), expected.begin(), expected.end());
+  EXPECT_TRUE(got == expected) << "differs at byte " << (differ.first - got.begin());
 }
 
 // --- atomic writes ----------------------------------------------------------------------------
