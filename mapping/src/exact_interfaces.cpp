@@ -51,9 +51,13 @@ std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
   tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
     // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
     std::vector<std::array<int, 2>> directed;
-    for (const auto& t : pieces.pieces[p].triangles)
+    for (const auto& t : pieces.pieces[p].triangles) {
+      // No two corners on a plane of one axis (most skin triangles): no edge on a plane.
+      const int b0 = bits[t[0]], b1 = bits[t[1]], b2 = bits[t[2]];
+      if (!((b0 & b1) | (b1 & b2) | (b2 & b0))) continue;
       for (int k = 0; k < 3; ++k)
         if (onPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
+    }
     std::sort(directed.begin(), directed.end());
     directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
     for (const auto& e : directed) {

@@ -17,13 +17,16 @@ namespace {
 using Edge = std::pair<int, int>;  // directed: from, to
 
 // The edges u -> v among those @a keep accepts (a predicate that accepts v -> u too) that
-// piece @a mesh uses once and never as v -> u, sorted.
-template <class Keep>
-std::vector<Edge> openEdges(const PieceMesh& mesh, Keep&& keep) {
+// piece @a mesh uses once and never as v -> u, sorted. Triangles @a reach rejects have no edge
+// @a keep accepts and are skipped.
+template <class Keep, class Reach>
+std::vector<Edge> openEdges(const PieceMesh& mesh, Keep&& keep, Reach&& reach) {
   std::vector<Edge> directed;
-  for (const auto& t : mesh.triangles)
+  for (const auto& t : mesh.triangles) {
+    if (!reach(t)) continue;
     for (int k = 0; k < 3; ++k)
       if (keep(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
+  }
   std::sort(directed.begin(), directed.end());
   std::vector<Edge> open;
   for (std::size_t i = 0; i < directed.size(); ++i) {
@@ -227,10 +230,16 @@ std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces
       if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
     return false;
   };
+  // No two corners on a plane of one axis (most skin triangles): no seam edge.
+  const auto twoOnPlane = [&](const std::array<int, 3>& t) {
+    const int b0 = onPlane[t[0]], b1 = onPlane[t[1]], b2 = onPlane[t[2]];
+    return ((b0 & b1) | (b1 & b2) | (b2 & b0)) != 0;
+  };
   // Each piece's open seam edges in parallel, gathered in piece order.
   std::vector<std::vector<Edge>> pieceOpen(pieces.pieces.size());
-  tbb::parallel_for(std::size_t(0), pieces.pieces.size(),
-                    [&](std::size_t p) { pieceOpen[p] = openEdges(pieces.pieces[p], seam); });
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    pieceOpen[p] = openEdges(pieces.pieces[p], seam, twoOnPlane);
+  });
   std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
     for (const Edge& e : pieceOpen[p]) open.push_back({e, int(p)});
@@ -258,7 +267,9 @@ std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces
   // piece's open edges now (with the seam patches).
   std::vector<std::pair<Edge, int>> rest;
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
-    for (const Edge& e : openEdges(pieces.pieces[p], [](int, int) { return true; }))
+    for (const Edge& e : openEdges(
+             pieces.pieces[p], [](int, int) { return true; },
+             [](const std::array<int, 3>&) { return true; }))
       rest.push_back({e, int(p)});
   std::sort(rest.begin(), rest.end());
   return closed + closeHoles(rest, pieces);
