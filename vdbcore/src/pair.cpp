@@ -373,7 +373,18 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
     pair.boundary = fanFaces(polycube.faces);
   }
   const std::size_t fileCount = polycube.points.size();
-  checkClosedManifold(pair.boundary, polycubeName, copies, fileCount);
+  // The surface's check, its topology and both volumes (which only read it) side by side; the
+  // topology and volumes are used only when the check passes, the model's volume only when
+  // the surface is not flipped below (else it is measured again).
+  double pv = 0, mv = 0;
+  bothInOrder(
+      [&] { checkClosedManifold(pair.boundary, polycubeName, copies, fileCount); },
+      [&] {
+        tbb::parallel_invoke(
+            [&] { surfaceTopology(pair.boundary, pair.polycubePoints.size(), pair.report); },
+            [&] { pv = io::signedVolume(pair.polycubePoints, pair.boundary); },
+            [&] { mv = io::signedVolume(pair.modelPoints, pair.boundary); });
+      });
   if (polycube.isVolume()) {
     const auto [vertex, fans] =
         detail::firstNonManifoldVertex(pair.boundary, pair.polycubePoints.size());
@@ -384,10 +395,8 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
                            std::to_string(fans) + " separate fans",
                        "the solid pinches at that vertex; repair the mesh");
   }
-  surfaceTopology(pair.boundary, pair.polycubePoints.size(), pair.report);
   pair.report.boundaryTriangles = pair.boundary.size();
 
-  double pv = io::signedVolume(pair.polycubePoints, pair.boundary);
   if (!(std::abs(pv) > 0))
     throw InputError(polycubeName, 0, "the polycube encloses no volume",
                      "the polycube must be a closed solid");
@@ -399,7 +408,8 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
     pair.report.warnings.push_back("the pair was oriented inward; flipped to outward");
   }
   pair.report.polycubeVolume = pv;
-  pair.report.modelVolume = io::signedVolume(pair.modelPoints, pair.boundary);
+  pair.report.modelVolume =
+      pair.report.flipped ? io::signedVolume(pair.modelPoints, pair.boundary) : mv;
   if (pair.report.modelVolume < 0) {
     pair.report.modelMirrored = true;
     pair.report.warnings.push_back(
