@@ -1,7 +1,9 @@
+#include <polyfab/detail/rows.h>
 #include <polyfab/io/enum_names.h>
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
 #include <polyfab/mapping/exact.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
@@ -137,6 +139,75 @@ int skinPiece(const ClipFragment& f, const std::vector<ClipVertex>& vertices,
   return side != 0 ? cells.piece(cell) : -1;
 }
 
+// Each piece's skin triangles: its fragments in order (a counting sort), then every piece
+// fanned on its own in parallel, so the same triangles in the same order as one pass over the
+// fragments. Its arrays are sized once (with room for the interfaces, untouched until used).
+void addSkinFaces(const std::vector<ClipFragment>& frags, const std::vector<int>& skinPieces,
+                  const std::vector<ClipVertex>& vertices, Pieces& pieces) {
+  polyfab::detail::Rows<int> pieceFragments;
+  pieceFragments.build(pieces.pieces.size(), [&](auto&& put) {
+    for (std::size_t f = 0; f < frags.size(); ++f)
+      if (skinPieces[f] >= 0) put(std::size_t(skinPieces[f]), int(f));
+  });
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    std::size_t count = 0;
+    for (int f : pieceFragments[p])
+      count += std::max<std::size_t>(frags[std::size_t(f)].polygon.size(), 2) - 2;
+    PieceMesh& mesh = pieces.pieces[p];
+    const std::size_t room = count + count / 4 + 256;
+    mesh.triangles.reserve(room);
+    mesh.triangleTags.reserve(room);
+    mesh.triangleNeighbours.reserve(room);
+    mesh.triangleSources.reserve(room);
+    std::vector<std::array<int, 3>> fan;
+    for (int f : pieceFragments[p]) {
+      const ClipFragment& frag = frags[std::size_t(f)];
+      fan.clear();
+      detail::fanFragment(frag.polygon, vertices, fan);
+      for (const auto& t : fan) {
+        mesh.triangles.push_back(t);
+        mesh.triangleTags.push_back(FaceTag::Skin);
+        mesh.triangleNeighbours.push_back(-1);
+        mesh.triangleSources.push_back(frag.element);
+      }
+    }
+  });
+}
+
+// The clip vertices the pieces use become Pieces::points (mapped to the model) in order of first
+// use, piece by piece, face by face: the order found serially, the points and the faces' ids
+// filled in parallel. Room is left for the interfaces' vertices (untouched until used).
+void numberUsedVertices(const std::vector<ClipVertex>& vertices,
+                        const std::vector<Vector3d>& modelPoints, Pieces& pieces) {
+  std::vector<int> remap(vertices.size(), -1);
+  const std::size_t room = vertices.size() + vertices.size() / 8 + 256;
+  std::vector<int> used;  // clip vertex of each new id
+  used.reserve(room);
+  for (const PieceMesh& mesh : pieces.pieces)
+    for (const auto& t : mesh.triangles)
+      for (int v : t)
+        if (remap[v] < 0) {
+          remap[v] = int(used.size());
+          used.push_back(v);
+        }
+  pieces.points.reserve(room);
+  pieces.exactLatticePoints.reserve(room);
+  pieces.onSkin.reserve(room);
+  pieces.points.resize(used.size());
+  pieces.exactLatticePoints.resize(used.size());
+  pieces.onSkin.assign(used.size(), 1);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, used.size(), 16384), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      pieces.points[i] = detail::mapVertex(vertices[std::size_t(used[i])], modelPoints);
+      pieces.exactLatticePoints[i] = vertices[std::size_t(used[i])].point;
+    }
+  });
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    for (auto& t : pieces.pieces[p].triangles)
+      for (int& v : t) v = remap[v];
+  });
+}
+
 }  // namespace
 
 Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
@@ -203,22 +274,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
       skinPieces);
   pieces.exact.unlabelled = orphans.orphans;
   pieces.exact.dropped = orphans.dropped;
-  // Each piece's skin triangles counted first: its arrays are sized once (with room for the
-  // interfaces, untouched until used) instead of doubling through fresh memory.
-  std::vector<std::size_t> skinCount(pieces.pieces.size(), 0);
-  for (std::size_t f = 0; f < frags.size(); ++f)
-    if (skinPieces[f] >= 0 && frags[f].polygon.size() >= 3)
-      skinCount[std::size_t(skinPieces[f])] += frags[f].polygon.size() - 2;
-  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
-    PieceMesh& mesh = pieces.pieces[p];
-    const std::size_t room = skinCount[p] + skinCount[p] / 4 + 256;
-    mesh.triangles.reserve(room);
-    mesh.triangleTags.reserve(room);
-    mesh.triangleNeighbours.reserve(room);
-    mesh.triangleSources.reserve(room);
-  }
-  for (std::size_t f = 0; f < frags.size(); ++f)
-    addFaces(skinPieces[f], frags[f].polygon, false, FaceTag::Skin, -1, frags[f].element);
+  addSkinFaces(frags, skinPieces, clipper.vertices(), pieces);
   pieces.exact.cutTriangles = clipper.stats().cutElements;
 
   report(options, 0.4, "exact interfaces");
@@ -254,24 +310,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   pieces.exact.singularCrossings = clipper.stats().singular;
 
   // Number the used vertices in order of first use (piece by piece, face by face).
-  std::vector<ClipVertex> vertices = clipper.takeVertices();
-  std::vector<int> remap(vertices.size(), -1);
-  // At most every clip vertex, and the interfaces' own (untouched until used).
-  const std::size_t room = vertices.size() + vertices.size() / 8 + 256;
-  pieces.points.reserve(room);
-  pieces.exactLatticePoints.reserve(room);
-  pieces.onSkin.reserve(room);
-  for (PieceMesh& mesh : pieces.pieces)
-    for (auto& t : mesh.triangles)
-      for (int& v : t) {
-        if (remap[v] < 0) {
-          remap[v] = int(pieces.points.size());
-          pieces.points.push_back(detail::mapVertex(vertices[v], pair.modelPoints));
-          pieces.exactLatticePoints.push_back(vertices[v].point);
-          pieces.onSkin.push_back(1);
-        }
-        v = remap[v];
-      }
+  numberUsedVertices(clipper.takeVertices(), pair.modelPoints, pieces);
   if (!pair.isVolume()) {
     report(options, 0.6, "surface interfaces");
     const detail::PieceAt pieceAt = [&](const Vector3d& p) {
