@@ -165,6 +165,14 @@ const std::string& faceGroupName(const WriteOptions& options, std::size_t i) {
                                     : options.groupNames[std::size_t(options.faceGroups[i])];
 }
 
+// Whether face i > 0 starts a new group (its name differs from face i - 1's); faces of one
+// group index share a name without comparing it.
+bool newGroup(const WriteOptions& options, std::size_t i) {
+  if (!options.faceGroups.empty() && options.faceGroups[i] == options.faceGroups[i - 1])
+    return false;
+  return faceGroupName(options, i) != faceGroupName(options, i - 1);
+}
+
 void checkPoints(const fs::path& path, const std::vector<Eigen::Vector3d>& points) {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite())
@@ -267,7 +275,7 @@ void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points, 
     if (!mtllib.empty()) out << "mtllib " << mtllib << '\n';
     formatLines(out, points.size(), [&](TextOut& o, std::size_t i) { o.vertexLine(points[i]); });
     formatLines(out, faces.size(), [&](TextOut& o, std::size_t i) {
-      if (groups && (i == 0 || faceGroupName(options, i) != faceGroupName(options, i - 1)))
+      if (groups && (i == 0 || newGroup(options, i)))
         o << "g " << groupName(faceGroupName(options, i)) << '\n';
       if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
         o << "usemtl color" << material[i] << '\n';

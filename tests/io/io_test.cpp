@@ -665,14 +665,15 @@ TEST(Io, QuadWriterAndGroupIndicesGiveTheSameBytesOverManyChunks) {
   std::vector<std::array<int, 4>> quads;
   Faces faces;
   WriteOptions named, indexed;
-  indexed.groupNames = {"even", "odd side"};
+  // Groups 2 and 0 share a name: where one follows the other, no new group starts.
+  indexed.groupNames = {"even", "odd side", "even"};
   for (int i = 0; i + 3 < int(points.size()); i += 2) {
     quads.push_back({i, i + 1, i + 3, i + 2});
     faces.push_back({i, i + 1, i + 3, i + 2});
-    const int group = (i / 10) % 2;
+    const int group = (i / 10) % 3;
     named.groupNames.push_back(indexed.groupNames[group]);
     indexed.faceGroups.push_back(group);
-    const Eigen::Vector3f colour(float(group), 0.5f, 0.25f);
+    const Eigen::Vector3f colour(float(group % 2), 0.5f, 0.25f);
     named.faceColors.push_back(colour);
     indexed.faceColors.push_back(colour);
   }
