@@ -42,6 +42,16 @@ class TextOut {
     mText += text;
     return *this;
   }
+  /// Append a formatted block: with a sink, written to it straight after the buffered text
+  /// (no copy into the buffer), else appended.
+  void block(std::string_view text) {
+    if (!mSink) {
+      mText += text;
+      return;
+    }
+    flush();
+    mSink->write(text.data(), static_cast<std::streamsize>(text.size()));
+  }
   TextOut& operator<<(char c) {
     mText += c;
     return *this;
@@ -52,6 +62,40 @@ class TextOut {
   TextOut& operator<<(double value) { return number(value); }
   TextOut& operator<<(float value) { return number(value); }
   TextOut& point(const Eigen::Vector3d& p) { return *this << p[0] << ' ' << p[1] << ' ' << p[2]; }
+  /// The OBJ line "v x y z" of @a p: the bytes of `<< "v " .point(p) << '\n'`, composed on
+  /// the stack and appended once.
+  void vertexLine(const Eigen::Vector3d& p) {
+    char buffer[4 + 3 * 32];
+    char* at = buffer;
+    *at++ = 'v';
+    for (int axis = 0; axis < 3; ++axis) {
+      *at++ = ' ';
+      at = std::to_chars(at, buffer + sizeof buffer, p[axis]).ptr;
+    }
+    *at++ = '\n';
+    mText.append(buffer, at);
+  }
+  /// The OBJ line "f a b c ..." of a face (1-based): the bytes of `<< 'f'`, `<< ' ' << v + 1`
+  /// per vertex, `<< '\n'`, composed on the stack and appended once (faces of up to 16).
+  template <class Face>
+  void faceLine(const Face& face) {
+    constexpr std::size_t kMost = 16;
+    if (face.size() > kMost) {
+      *this << 'f';
+      for (int v : face) *this << ' ' << v + 1;
+      *this << '\n';
+      return;
+    }
+    char buffer[2 + kMost * 12];
+    char* at = buffer;
+    *at++ = 'f';
+    for (int v : face) {
+      *at++ = ' ';
+      at = std::to_chars(at, buffer + sizeof buffer, v + 1).ptr;
+    }
+    *at++ = '\n';
+    mText.append(buffer, at);
+  }
   std::string& str() { return mText; }
 
  private:
@@ -111,10 +155,7 @@ void formatLines(TextOut& out, std::size_t count, const Line& line) {
       const std::size_t begin = first + b * kBlock, end = std::min(count, begin + kBlock);
       for (std::size_t i = begin; i < end; ++i) line(part, i);
     });
-    for (std::size_t b = 0; b < blocks; ++b) {
-      out << std::string_view(parts[b].str());
-      out.spill();
-    }
+    for (std::size_t b = 0; b < blocks; ++b) out.block(parts[b].str());
   }
 }
 
@@ -122,6 +163,14 @@ void formatLines(TextOut& out, std::size_t count, const Line& line) {
 const std::string& faceGroupName(const WriteOptions& options, std::size_t i) {
   return options.faceGroups.empty() ? options.groupNames[i]
                                     : options.groupNames[std::size_t(options.faceGroups[i])];
+}
+
+// Whether face i > 0 starts a new group (its name differs from face i - 1's); faces of one
+// group index share a name without comparing it.
+bool newGroup(const WriteOptions& options, std::size_t i) {
+  if (!options.faceGroups.empty() && options.faceGroups[i] == options.faceGroups[i - 1])
+    return false;
+  return faceGroupName(options, i) != faceGroupName(options, i - 1);
 }
 
 void checkPoints(const fs::path& path, const std::vector<Eigen::Vector3d>& points) {
@@ -224,16 +273,13 @@ void writeObj(const fs::path& path, const std::vector<Eigen::Vector3d>& points, 
   writeStreamed(path, false, [&](TextOut& out) {
     commentLines(out, options.comment, "# ");
     if (!mtllib.empty()) out << "mtllib " << mtllib << '\n';
-    formatLines(out, points.size(),
-                [&](TextOut& o, std::size_t i) { (o << "v ").point(points[i]) << '\n'; });
+    formatLines(out, points.size(), [&](TextOut& o, std::size_t i) { o.vertexLine(points[i]); });
     formatLines(out, faces.size(), [&](TextOut& o, std::size_t i) {
-      if (groups && (i == 0 || faceGroupName(options, i) != faceGroupName(options, i - 1)))
+      if (groups && (i == 0 || newGroup(options, i)))
         o << "g " << groupName(faceGroupName(options, i)) << '\n';
       if (!material.empty() && (i == 0 || material[i] != material[i - 1]))
         o << "usemtl color" << material[i] << '\n';
-      o << 'f';
-      for (int v : faces[i]) o << ' ' << v + 1;
-      o << '\n';
+      o.faceLine(faces[i]);
     });
   });
 }

@@ -2,11 +2,13 @@
 
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/interfaces.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -28,23 +30,34 @@ int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {
   return it != planes[a].end() && *it == x ? int(it - planes[a].begin()) : -1;
 }
 
-// Boundary edges of every piece's skin, per cut plane they lie on (undirected, sorted).
+// Boundary edges of every piece's skin, per cut plane they lie on (undirected, sorted). Each
+// piece's are found in parallel; the sets do not depend on the order they are gathered in.
 std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
-  std::map<PlaneKey, std::set<std::array<int, 2>>> out;
   const auto& L = pieces.exactLatticePoints;
-  // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
-  std::vector<std::array<int, 2>> directed;
+  std::vector<std::uint8_t> bits(L.size(), 0);  // bit a: coordinate a is a cut plane
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, L.size(), 16384), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v)
+      for (int a = 0; a < 3; ++a)
+        if (planeOf(planes, a, L[v][a]) >= 0) bits[v] |= std::uint8_t(1 << a);
+  });
   auto onPlane = [&](int u, int v) {
     for (int a = 0; a < 3; ++a)
-      if (L[u][a] == L[v][a] && planeOf(planes, a, L[u][a]) >= 0) return true;
+      if ((bits[u] >> a & 1) && L[u][a] == L[v][a]) return true;
     return false;
   };
-  for (const PieceMesh& mesh : pieces.pieces) {
-    directed.clear();
-    for (const auto& t : mesh.triangles)
+  using Found = std::vector<std::pair<PlaneKey, std::array<int, 2>>>;
+  std::vector<Found> found(pieces.pieces.size());
+  tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
+    // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
+    std::vector<std::array<int, 2>> directed;
+    for (const auto& t : pieces.pieces[p].triangles) {
+      // No two corners on a plane of one axis (most skin triangles): no edge on a plane.
+      const int b0 = bits[t[0]], b1 = bits[t[1]], b2 = bits[t[2]];
+      if (!((b0 & b1) | (b1 & b2) | (b2 & b0))) continue;
       for (int k = 0; k < 3; ++k)
         if (onPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
+    }
     std::sort(directed.begin(), directed.end());
     directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
     for (const auto& e : directed) {
@@ -53,10 +66,13 @@ std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
       for (int a = 0; a < 3; ++a) {
         if (L[e[0]][a] != L[e[1]][a]) continue;
         const int j = planeOf(planes, a, L[e[0]][a]);
-        if (j >= 0) out[{a, j}].insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+        if (j >= 0) found[p].push_back({{a, j}, {std::min(e[0], e[1]), std::max(e[0], e[1])}});
       }
     }
-  }
+  });
+  std::map<PlaneKey, std::set<std::array<int, 2>>> out;
+  for (const Found& piece : found)
+    for (const auto& [key, edge] : piece) out[key].insert(edge);
   return out;
 }
 
