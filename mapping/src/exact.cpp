@@ -164,12 +164,7 @@ void addSkinFaces(const std::vector<ClipFragment>& frags, const std::vector<int>
       const ClipFragment& frag = frags[std::size_t(f)];
       fan.clear();
       detail::fanFragment(frag.polygon, vertices, fan);
-      for (const auto& t : fan) {
-        mesh.triangles.push_back(t);
-        mesh.triangleTags.push_back(FaceTag::Skin);
-        mesh.triangleNeighbours.push_back(-1);
-        mesh.triangleSources.push_back(frag.element);
-      }
+      for (const auto& t : fan) detail::addTriangle(mesh, t, FaceTag::Skin, -1, frag.element);
     }
   });
 }
@@ -252,10 +247,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
     PieceMesh& mesh = pieces.pieces[piece];
     for (auto t : fan) {
       if (reverse) std::swap(t[1], t[2]);
-      mesh.triangles.push_back(t);
-      mesh.triangleTags.push_back(tag);
-      mesh.triangleNeighbours.push_back(neighbour);
-      mesh.triangleSources.push_back(source);
+      detail::addTriangle(mesh, t, tag, neighbour, source);
     }
   };
 

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "cdt.h"
+#include "piece_common.h"
 
 namespace polyfab::mapping::detail {
 
@@ -308,11 +309,7 @@ class SurfaceInterfaces {
   }
 
   void add(int piece, const std::array<int, 3>& t, int neighbour) {
-    PieceMesh& mesh = mPieces.pieces[piece];
-    mesh.triangles.push_back(t);
-    mesh.triangleTags.push_back(FaceTag::Interface);
-    mesh.triangleNeighbours.push_back(neighbour);
-    mesh.triangleSources.push_back(-1);
+    addTriangle(mPieces.pieces[piece], t, FaceTag::Interface, neighbour, -1);
   }
 
   // Harmonic extension over the interface edges, skin vertices fixed; warm start = the

@@ -3,6 +3,7 @@
 
 #include <polyfab/mapping/pieces.h>
 
+#include <array>
 #include <vector>
 
 namespace polyfab::mapping::detail {
@@ -14,6 +15,16 @@ std::vector<std::vector<int>> pieceGroups(const std::vector<std::vector<int>>& p
 /// Piece of every cuboid (-1 = none).
 /// @throw InputError for an unknown cuboid or a cuboid in two pieces.
 std::vector<int> pieceOfCuboid(const std::vector<std::vector<int>>& groups, int cuboidCount);
+
+/// Appends one triangle of an exact piece with its tag, neighbour piece (-1: none) and source
+/// element (-1: none), keeping the four per-triangle arrays in step.
+inline void addTriangle(PieceMesh& mesh, const std::array<int, 3>& t, FaceTag tag, int neighbour,
+                        int source) {
+  mesh.triangles.push_back(t);
+  mesh.triangleTags.push_back(tag);
+  mesh.triangleNeighbours.push_back(neighbour);
+  mesh.triangleSources.push_back(source);
+}
 
 /// Volume, bounding box, face counts, internal flag and lattice box of every piece.
 void pieceStatistics(const sweep::Decomposition& decomposition, Pieces& pieces);

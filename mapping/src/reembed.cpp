@@ -25,13 +25,11 @@ class Surface {
   explicit Surface(const vdbcore::SnappedPolycube& polycube)
       : mPolycube(polycube),
         mAxis(polycube.triangles.size(), -1),
-        mWant(polycube.triangles.size(), 0),
         mFixed(polycube.points.size(), {{false, false, false}}) {
     for (std::size_t t = 0; t < polycube.triangles.size(); ++t) {
       if (polycube.trianglePlane[t] < 0) continue;
       const int a = vdbcore::facePlaneAxis(polycube.trianglePlane[t]);
       mAxis[t] = a;
-      mWant[t] = polycube.triangleSide[t];
       for (int v : polycube.triangles[t]) mFixed[v][a] = true;
     }
   }
@@ -41,7 +39,7 @@ class Surface {
     if (mAxis[t] < 0) return false;
     const auto& tri = mPolycube.triangles[t];
     const double n = (P[tri[1]] - P[tri[0]]).cross(P[tri[2]] - P[tri[0]])[mAxis[t]];
-    return !(mWant[t] * n > 0);
+    return !(mPolycube.triangleSide[t] * n > 0);
   }
 
   /// The incidence tables (built only once some triangle is turned).
@@ -82,7 +80,6 @@ class Surface {
 
   const vdbcore::SnappedPolycube& mPolycube;
   std::vector<int> mAxis;  // per triangle: its plane's axis, -1 when in no chart
-  std::vector<int> mWant;
   std::vector<std::array<bool, 3>> mFixed;
   polyfab::detail::Rows<int> mAround;  // triangles of each vertex
   std::vector<Edge> mEdges;            // edges of exactly two triangles

@@ -1,5 +1,6 @@
 #include "stitch.h"
 
+#include <polyfab/detail/union_find.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -9,6 +10,8 @@
 #include <map>
 #include <set>
 #include <utility>
+
+#include "piece_common.h"
 
 namespace polyfab::mapping::detail {
 
@@ -97,28 +100,27 @@ void addPatch(Pieces& pieces, int a, int b, const std::vector<int>& loop) {
   pieces.points.push_back(model / double(loop.size()));
   pieces.exactLatticePoints.push_back(lattice / double(loop.size()));
   pieces.onSkin.push_back(0);
-  PieceMesh& ma = pieces.pieces[a];
-  PieceMesh& mb = pieces.pieces[b];
   for (std::size_t k = 0; k < loop.size(); ++k) {
     const int u = loop[k], v = loop[(k + 1) % loop.size()];
-    ma.triangles.push_back({v, u, centre});
-    mb.triangles.push_back({u, v, centre});
-    for (auto [mesh, other] : {std::pair{&ma, b}, std::pair{&mb, a}}) {
-      mesh->triangleTags.push_back(FaceTag::Interface);
-      mesh->triangleNeighbours.push_back(other);
-      mesh->triangleSources.push_back(-1);
-    }
+    addTriangle(pieces.pieces[a], {v, u, centre}, FaceTag::Interface, b, -1);
+    addTriangle(pieces.pieces[b], {u, v, centre}, FaceTag::Interface, a, -1);
   }
 }
 
-}  // namespace
-
-namespace {
+// One shared patch over each closed loop of piece @a a's open edges @a edges (sorted) whose
+// reverses are @a b's; returns the loops closed.
+std::size_t closeLoops(Pieces& pieces, int a, int b, const std::vector<Edge>& edges) {
+  std::size_t closed = 0;
+  for (const std::vector<int>& loop : loopsOf(edges))
+    if (loop.size() >= 3) {
+      addPatch(pieces, a, b, loop);
+      ++closed;
+    }
+  return closed;
+}
 
 // A hole of several pieces: per piece, its open edges (sorted) and each one's partner piece.
-struct Hole {
-  std::map<int, std::vector<std::pair<Edge, int>>> edges;  // piece -> (edge, partner)
-};
+using Hole = std::map<int, std::vector<std::pair<Edge, int>>>;
 
 // Close a hole of three or more pieces along a junction (stitch.h); false, with nothing added,
 // when it is not of that form.
@@ -130,7 +132,7 @@ bool closeJunction(const Hole& hole, Pieces& pieces) {
   };
   std::map<int, std::vector<Run>> runs;
   std::vector<int> junction;
-  for (const auto& [piece, list] : hole.edges) {
+  for (const auto& [piece, list] : hole) {
     std::vector<Edge> edges;
     std::map<Edge, int> partner;
     for (const auto& [e, q] : list) edges.push_back(e), partner[e] = q;
@@ -179,35 +181,24 @@ bool closeJunction(const Hole& hole, Pieces& pieces) {
 // closed when it is between two pieces or along a junction of more; returns the holes closed.
 std::size_t closeHoles(const std::vector<std::pair<Edge, int>>& open, Pieces& pieces) {
   // Holes: open edges joined through their vertices.
-  std::map<int, int> parent;
-  const auto find = [&](int v) {
-    while (parent.at(v) != v) v = parent[v] = parent.at(parent[v]);
-    return v;
-  };
-  for (const auto& [e, p] : open)
-    parent.emplace(e.first, e.first), parent.emplace(e.second, e.second);
-  for (const auto& [e, p] : open) parent[find(e.first)] = find(e.second);
+  polyfab::detail::UnionFind joined(pieces.points.size());
+  for (const auto& [e, p] : open) joined.unite(e.first, e.second);
   std::map<int, Hole> holes;
   std::set<int> unmatched;
   for (const auto& [e, p] : open) {
-    const int root = find(e.first);
+    const int root = joined.find(e.first);
     const int partner = soleOwner(open, {e.second, e.first});
     if (soleOwner(open, e) != p || partner < 0 || partner == p) unmatched.insert(root);
-    holes[root].edges[p].push_back({e, partner});
+    holes[root][p].push_back({e, partner});
   }
   std::size_t closed = 0;
   for (const auto& [root, hole] : holes) {
     if (unmatched.count(root)) continue;
-    if (hole.edges.size() == 2) {
-      const int a = hole.edges.begin()->first, b = std::next(hole.edges.begin())->first;
+    if (hole.size() == 2) {
       std::vector<Edge> edges;
-      for (const auto& [e, q] : hole.edges.begin()->second) edges.push_back(e);
-      for (const std::vector<int>& loop : loopsOf(edges))
-        if (loop.size() >= 3) {
-          addPatch(pieces, a, b, loop);
-          ++closed;
-        }
-    } else if (hole.edges.size() >= 3 && closeJunction(hole, pieces)) {
+      for (const auto& [e, q] : hole.begin()->second) edges.push_back(e);
+      closed += closeLoops(pieces, hole.begin()->first, std::next(hole.begin())->first, edges);
+    } else if (hole.size() >= 3 && closeJunction(hole, pieces)) {
       ++closed;
     }
   }
@@ -255,12 +246,10 @@ std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces
   std::size_t closed = 0, closedEdges = 0;
   for (auto& [pair, edges] : seams) {
     std::sort(edges.begin(), edges.end());
-    for (const std::vector<int>& loop : loopsOf(edges)) {
-      if (loop.size() < 3) continue;
-      addPatch(pieces, pair.first, pair.second, loop);
-      closedEdges += 2 * loop.size();  // a's and b's
-      ++closed;
-    }
+    const std::size_t edgesBefore = pieces.pieces[pair.first].triangles.size();
+    closed += closeLoops(pieces, pair.first, pair.second, edges);
+    // Each patch triangle closes one of a's open edges and its reverse, one of b's.
+    closedEdges += 2 * (pieces.pieces[pair.first].triangles.size() - edgesBefore);
   }
   if (closedEdges == open.size()) return closed;
   // Seam edges are left open: the holes there, whatever planes their edges lie on, from every
