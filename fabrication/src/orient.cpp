@@ -1,6 +1,8 @@
 #include <polyfab/fabrication/fit.h>
 #include <polyfab/fabrication/orient.h>
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
@@ -149,9 +151,12 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
   for (const auto& o : all) anyFits = anyFits || o.fits;
   // The support of the candidates the choice looks at (those that fit, if any do), or of every
   // one when they are all asked for.
+  // Each pose on its own (any thread): a piece's poses are as many tasks as pieces are.
   const SupportScene scene(estimator, soup.points, soup.triangles);
-  for (auto& o : all)
+  tbb::parallel_for(std::size_t(0), all.size(), [&](std::size_t i) {
+    Orientation& o = all[i];
     if (candidates || o.fits || !anyFits) o.support = scene.estimate(o.pose, options.support);
+  });
   std::size_t best = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (anyFits && !all[i].fits) continue;

@@ -32,7 +32,7 @@ class TriangleScene {
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(mScene.get(), geometry);
     rtcReleaseGeometry(geometry);
-    rtcCommitScene(mScene.get());
+    mapping::detail::commitScene(mScene.get());
     device.check("building the support scene");
   }
 

@@ -3,6 +3,7 @@
 #include <polyfab/io/error.h>
 
 #include <polyfab/mapping/pieces.h>
+#include <tbb/task_arena.h>
 
 namespace polyfab::mapping {
 const char* embreeVersion() { return RTC_VERSION_STRING; }
@@ -19,7 +20,7 @@ thread_local std::string tLastError;
 }  // namespace
 
 Device::Device() {
-  mDevice = rtcNewDevice("threads=1,set_affinity=0");
+  mDevice = rtcNewDevice("set_affinity=0");
   if (!mDevice) throw GeometryError("could not create an Embree device (rtcNewDevice failed)");
   rtcSetDeviceErrorFunction(mDevice, onError, &tLastError);
 }
@@ -34,6 +35,11 @@ void Device::check(const char* what) const {
     tLastError.clear();
     throw GeometryError(message);
   }
+}
+
+void commitScene(RTCScene scene) {
+  tbb::task_arena alone(1);
+  alone.execute([&] { rtcCommitScene(scene); });
 }
 
 Scene::Scene(const Device& device) : mScene(rtcNewScene(device.get())) {

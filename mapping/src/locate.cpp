@@ -201,7 +201,7 @@ SurfaceLocator::SurfaceLocator(const std::vector<Vector3d>& points,
   rtcCommitGeometry(geom);
   rtcAttachGeometry(m.scene.get(), geom);
   rtcReleaseGeometry(geom);
-  rtcCommitScene(m.scene.get());
+  detail::commitScene(m.scene.get());
   m.device.check("SurfaceLocator scene");
 }
 
@@ -340,7 +340,7 @@ VolumeLocator::VolumeLocator(const std::vector<Vector3d>& points,
   rtcCommitGeometry(geom);
   rtcAttachGeometry(m.scene.get(), geom);
   rtcReleaseGeometry(geom);
-  rtcCommitScene(m.scene.get());
+  detail::commitScene(m.scene.get());
   m.device.check("VolumeLocator scene");
 }
 

@@ -160,7 +160,7 @@ std::vector<int> buildScene(const RenderScene& scene, const Eigen::Vector3d& cen
     if (meshOfGeometry.size() <= id) meshOfGeometry.resize(id + 1, -1);
     meshOfGeometry[id] = int(m);
   }
-  rtcCommitScene(rtScene.get());
+  mapping::detail::commitScene(rtScene.get());
   device.check("rtcCommitScene");
 
   return meshOfGeometry;

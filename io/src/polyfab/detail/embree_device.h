@@ -8,7 +8,10 @@
 
 namespace polyfab::mapping::detail {
 
-/// An Embree device whose error callback records the error; check() throws it.
+/// An Embree device whose error callback records the error; check() throws it. It leaves the
+/// thread count to the application: Embree's "threads=N" would set a process-wide
+/// tbb::global_control for as long as the device lives, running every TBB loop of the process on
+/// N threads meanwhile (commit scenes with commitScene()).
 class Device {
  public:
   Device();
@@ -22,6 +25,10 @@ class Device {
  private:
   RTCDevice mDevice = nullptr;
 };
+
+/// rtcCommitScene() on the calling thread alone (in a one-thread task arena): the same build as
+/// on any thread count, and no other thread waits on it.
+void commitScene(RTCScene scene);
 
 /// A committed-or-not scene that releases itself.
 class Scene {
