@@ -27,6 +27,20 @@ std::vector<Plane> supportingPlanes(const std::vector<Eigen::Vector3d>& corners,
     for (std::size_t j = i + 1; j < m; ++j)
       for (std::size_t k = j + 1; k < m; ++k) {
         Eigen::Vector3d n = (corners[j] - corners[i]).cross(corners[k] - corners[i]);
+        const double squared = n.squaredNorm();
+        if (!(squared > 1e-24 * extent * extent * extent * extent)) continue;
+        // Most triples have corners clearly on both sides: seen on the unit-less normal, with a
+        // margin far above the rounding of that test, before the exact test below.
+        {
+          const double off = n.dot(corners[i]), clear = 2 * eps * std::sqrt(squared);
+          bool up = false, down = false;
+          for (std::size_t c = 0; c < m && !(up && down); ++c) {
+            const double s = n.dot(corners[c]) - off;
+            up = up || s > clear;
+            down = down || s < -clear;
+          }
+          if (up && down) continue;
+        }
         const double length = n.norm();
         if (!(length > 1e-12 * extent * extent)) continue;
         n /= length;

@@ -166,9 +166,11 @@ class Judge {
     }
     Verdict v;
     v.frame = moments.frame();
-    // The members' box to the bit, without reading most of their points.
-    const OrientedBox framed =
-        detail::frameBox(detail::frameExtents(parts.points, parts.extremes, v.frame, 3), v.frame);
+    // The members' box to the bit, without reading most of their points (the other keys are
+    // those of their extreme points).
+    const detail::FrameExtents extents =
+        detail::frameExtents(parts.points, parts.extremes, v.frame, 3);
+    const OrientedBox framed = detail::frameBox(extents, v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
     v.search.smallest = v.search.fitting = framed;
@@ -179,11 +181,10 @@ class Judge {
       v.search.permutation = permutation;
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
       // searchBoxes()'s fit test about the lattice frame's axes, 3 degree steps, settled first by
-      // its rotation bound where it can be: on the extents of the members' extreme points (inside
-      // the true ones, and the bound is monotone in them), then on those of the hull candidates
-      // (the same as all the points').
-      if (!detail::noRotationFits(detail::frameExtents(parts.points, parts.extremes, v.frame, 0),
-                                  mUsable)) {
+      // its rotation bound where it can be: on the box and the extents of the members' extreme
+      // points (inside the true ones, and the bound is monotone in them), then on those of the
+      // hull candidates (the same as all the points').
+      if (!detail::noRotationFits(extents, mUsable)) {
         const std::vector<Eigen::Vector3d> points = candidates(parts);
         if (!detail::noRotationFits(detail::frameExtents(points, v.frame), mUsable)) {
           v.search = detail::firstFitAboutFrame(points, v.frame, mUsable,
