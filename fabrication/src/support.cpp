@@ -29,10 +29,16 @@ class TriangleScene {
       for (std::size_t i = 0; i < triangles.size(); ++i)
         for (int a = 0; a < 3; ++a) t[3 * i + a] = unsigned(triangles[i][a]);
     }
+    // A few rays per triangle follow, so the build is most of the cost on large pieces: the fast
+    // (Morton) build of a compact tree (indices, not copies: less memory to fault in), on every
+    // thread. A 2.4 M-triangle piece: 3.4 s -> about 1 s. Ray hit distances do not depend on the
+    // tree (unlike the mapping's nearest-point ties), so neither does the estimate.
+    rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_LOW);
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(mScene.get(), geometry);
     rtcReleaseGeometry(geometry);
-    mapping::detail::commitScene(mScene.get());
+    rtcSetSceneFlags(mScene.get(), RTC_SCENE_FLAG_COMPACT);
+    rtcCommitScene(mScene.get());
     device.check("building the support scene");
   }
 
