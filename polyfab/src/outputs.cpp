@@ -8,6 +8,7 @@
 #include <polyfab/output/output.h>
 #include <polyfab/output/render.h>
 #include <polyfab/polyfab.h>
+#include <tbb/task_group.h>
 
 #include <chrono>
 
@@ -90,16 +91,21 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
   }
   if (result.plan) {
     const auto start = Clock::now();
-    fabrication::writePlan3mf(*result.plan, folder.file(output::layout::kPlan3mf).string());
-    writePlanPieces(*result.plan, folder.file(output::layout::kPlanFolder), options);
+    const fabrication::Plan& plan = *result.plan;
     report["print"]["piece_files"] = options.orient ? "print pose" : "assembled";
     // One 3MF per plate: what a slicer takes as one job (pieces.3mf holds every plate).
     auto& plates = report["print"]["plate_files"] = nlohmann::ordered_json::array();
-    for (int k = 0; k < result.plan->plates; ++k) {
-      const std::string name = output::layout::plateFileName(k);
-      fabrication::writePlate3mf(*result.plan, k, folder.file(name).string());
-      plates.push_back(name);
-    }
+    for (int k = 0; k < plan.plates; ++k) plates.push_back(output::layout::plateFileName(k));
+    // Every file on its own, so on any thread: lib3mf spends ~1 s per million triangles.
+    std::filesystem::create_directories(folder.file(output::layout::kPlanFolder));
+    tbb::task_group files;
+    files.run([&] { fabrication::writePlan3mf(plan, folder.file(output::layout::kPlan3mf).string()); });
+    files.run([&] { writePlanPieces(plan, folder.file(output::layout::kPlanFolder), options); });
+    for (int k = 0; k < plan.plates; ++k)
+      files.run([&, k] {
+        fabrication::writePlate3mf(plan, k, folder.file(output::layout::plateFileName(k)).string());
+      });
+    files.wait();
     addTiming("write_print", msSince(start));
   }
   // A bare mesh's cuboids live in its rotated lattice frame, which cuboids.obj cannot express.
