@@ -60,10 +60,10 @@ add_test(NAME Readme.LibraryExampleIsTheConsumer
   COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
           -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_readme.cmake)
 
-# White-box tests of the mapping module's quadding (private header).
+# White-box tests of the mapping module's quadding and Embree wrappers (private headers).
 if(TARGET test_mapping)
   target_include_directories(test_mapping PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
-  target_link_libraries(test_mapping PRIVATE TBB::tbb)
+  target_link_libraries(test_mapping PRIVATE TBB::tbb polyfab_detail embree)
 endif()
 # White-box tests of the renderer's OBJ reader (private header).
 if(TARGET test_output)
