@@ -4,9 +4,12 @@
 //   plan/engine    makePlan on those pieces: --model-size 300, printer 180x180x180, merge free
 // Both per (input, R) in one process, so their ratio is measured on one machine state.
 //   plan/shared/<pair>  the facade at default settings (exact skin, default resolution) on the
-//                       shared pairs (../shared/data; skipped where absent) with that printer:
-//                       counters mapping_ms and plan_ms (the stages' own times, summed over the
-//                       iterations) and plan_over_mapping, their ratio (the issue's <= 1x).
+//                       shared pairs (../shared/data; skipped where absent) with that printer and
+//                       the model scaled to 300 mm: counters mapping_ms and plan_ms (the stages'
+//                       own times, summed over the iterations) and plan_over_mapping, their ratio
+//                       (the issue's <= 1x)
+//   plan/default/<pair> the same with the plan's own defaults: model units as mm, the prusa-mk4
+//                       preset (most shared models then fit whole: the cheap case)
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/polyfab.h>
@@ -94,7 +97,9 @@ double stageMs(const Result& r, const std::string& stage) {
 }
 
 // The facade on one shared pair, read once; mapping and plan times from the same runs.
-void sharedPlan(benchmark::State& state, const SharedPair& pair) {
+// @a scaled: the model scaled to 300 mm on a 180 mm printer (pieces must be merged and split
+// for real); else the literal defaults, model units as mm and a preset printer.
+void sharedPlan(benchmark::State& state, const SharedPair& pair, bool scaled) {
   namespace fs = std::filesystem;
   const fs::path root = POLYFAB_BENCH_DATA;
   const fs::path model = root / pair.model, polycube = root / pair.polycube;
@@ -106,8 +111,8 @@ void sharedPlan(benchmark::State& state, const SharedPair& pair) {
   const vdbcore::MeshPair input = readPair(model, polycube);
   Options options;
   options.print.emplace();
-  options.print->printer = fabrication::parsePrinter("180x180x180");
-  options.print->scale.modelSize = 300;
+  options.print->printer = fabrication::parsePrinter(scaled ? "180x180x180" : "prusa-mk4");
+  if (scaled) options.print->scale.modelSize = 300;
   double mappingMs = 0, planMs = 0;
   Result r;
   for (auto _ : state) {
@@ -125,11 +130,13 @@ void sharedPlan(benchmark::State& state, const SharedPair& pair) {
 }
 
 void registerPlan() {
-  for (const SharedPair& pair : sharedPairs())
-    benchmark::RegisterBenchmark(("plan/shared/" + pair.name).c_str(),
-                                 [&pair](benchmark::State& state) { sharedPlan(state, pair); })
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
+  for (const bool scaled : {true, false})
+    for (const SharedPair& pair : sharedPairs())
+      benchmark::RegisterBenchmark(
+          ((scaled ? "plan/shared/" : "plan/default/") + pair.name).c_str(),
+          [&pair, scaled](benchmark::State& state) { sharedPlan(state, pair, scaled); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
   const std::vector<std::string> inputs = {"bunny", "hand", "asm_out", "random:7"};
   const std::vector<int> rs = {64, 128, 256, 512};
   registerStage("plan", "mapping", false, mapStage, inputs, rs);
