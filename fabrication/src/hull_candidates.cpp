@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <polyfab/detail/rows.h>
+
 #include "hull_points.h"
 
 namespace polyfab::fabrication::detail {
@@ -145,6 +147,55 @@ class PlaneBounds {
 };
 
 }  // namespace
+
+std::vector<Eigen::Vector3d> surfaceHullPoints(const std::vector<Eigen::Vector3d>& points,
+                                               const std::vector<std::array<int, 3>>& triangles) {
+  std::vector<Eigen::Vector3d> normal(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const auto& f = triangles[t];
+    normal[t] = (points[f[1]] - points[f[0]]).cross(points[f[2]] - points[f[0]]);
+  }
+  polyfab::detail::Rows<int> around;
+  around.build(points.size(), [&](auto&& put) {
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      for (int v : triangles[t]) put(std::size_t(v), int(t));
+  });
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  std::vector<std::pair<int, int>> link;  // per triangle of the fan: (next, previous) vertex
+  std::vector<int> next, previous;
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    const auto fan = around[v];
+    bool inside = fan.size() >= 3;
+    const Eigen::Vector3d& first = inside ? normal[std::size_t(*fan.begin())] : points[v];
+    const double firstNorm = first.norm();
+    link.clear();
+    for (int t : fan) {
+      if (!inside) break;
+      const Eigen::Vector3d& n = normal[std::size_t(t)];
+      const double norm = n.norm();
+      inside = norm > 0 && firstNorm > 0 && n.dot(first) > 0 &&
+               n.cross(first).norm() <= 1e-9 * norm * firstNorm;
+      const auto& f = triangles[std::size_t(t)];
+      const int k = f[0] == int(v) ? 0 : f[1] == int(v) ? 1 : 2;
+      link.emplace_back(f[(k + 1) % 3], f[(k + 2) % 3]);
+    }
+    // Closed: every neighbour is once the next and once the previous vertex of a triangle.
+    if (inside) {
+      next.clear();
+      previous.clear();
+      for (const auto& [a, b] : link) {
+        next.push_back(a);
+        previous.push_back(b);
+      }
+      std::sort(next.begin(), next.end());
+      std::sort(previous.begin(), previous.end());
+      inside = next == previous && std::adjacent_find(next.begin(), next.end()) == next.end();
+    }
+    if (!inside) out.push_back(points[v]);
+  }
+  return out;
+}
 
 HullExtremes hullExtremes(const std::vector<Eigen::Vector3d>& points) {
   HullExtremes e;

@@ -26,6 +26,14 @@ namespace polyfab::fabrication::detail {
 /// come back when there are fewer than 32 or the extreme points span no volume.
 std::vector<Eigen::Vector3d> hullCandidates(const std::vector<Eigen::Vector3d>& points);
 
+/// @brief The vertices of a triangle surface that its own triangles do not show to be inside
+///        the others' hull: a vertex whose fan is closed and flat (every triangle of it facing
+///        the first one's way to 1e-9 rad) lies in the polygon of its neighbours, so within 1e-9
+///        of the fan's size of their hull, and is left out (flat faces and cut planes are most
+///        of a piece's points). Input order; every vertex of open or bent fans is kept.
+std::vector<Eigen::Vector3d> surfaceHullPoints(const std::vector<Eigen::Vector3d>& points,
+                                               const std::vector<std::array<int, 3>>& triangles);
+
 /// @brief The lowest and highest point of a set along each of the 7 directions of
 ///        hullCandidates() (x, y, z and the 4 cube diagonals), first on ties: what the filter
 ///        needs of a part to filter a union of parts without reading every point.

@@ -80,8 +80,12 @@ void checkOptions(const PlanOptions& o) {
 // areas in mm^2.
 struct Nodes {
   std::vector<PieceSoup> soups;
+  /// Hull candidates of each piece, for the final boxes and poses (their principal axes too).
   std::vector<std::vector<Eigen::Vector3d>> hulls;
-  std::vector<detail::HullExtremes> extremes;  ///< of each hull, for the filter of unions
+  /// The same less the vertices of flat closed fans (surfaceHullPoints()), for the fit verdicts,
+  /// which see only the hull; and their extremes, for the filter of unions.
+  std::vector<std::vector<Eigen::Vector3d>> verdictHulls;
+  std::vector<detail::HullExtremes> extremes;
   std::vector<FrameMoments> moments;
   MergeGraph graph;
 };
@@ -91,6 +95,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
   const std::size_t count = pieces.pieces.size();
   n.soups.resize(count);
   n.hulls.resize(count);
+  n.verdictHulls.resize(count);
   n.extremes.resize(count);
   n.moments.resize(count);
   n.graph.volume.resize(count);
@@ -107,7 +112,9 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
     for (std::size_t k = 0; k < soup.points.size(); ++k)
       n.moments[i].add(soup.latticePoints[k], soup.points[k]);
     n.hulls[i] = detail::hullCandidates(soup.points);
-    n.extremes[i] = detail::hullExtremes(n.hulls[i]);
+    n.verdictHulls[i] =
+        detail::hullCandidates(detail::surfaceHullPoints(soup.points, soup.triangles));
+    n.extremes[i] = detail::hullExtremes(n.verdictHulls[i]);
     n.soups[i] = std::move(soup);
   });
   for (std::size_t i = 0; i < count; ++i)
@@ -135,7 +142,7 @@ class Judge {
     Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
   };
 
-  /// The least-volume fitting box of the members (all candidates), on the verdict's points.
+  /// The least-volume fitting box of the members (all candidates), on their hull candidates.
   BoxSearch fullSearch(const std::vector<int>& members, const BoxSearchOptions& boxes) {
     const Verdict& v = (*this)(members);
     BoxSearch s = searchBoxes(points(members), v.frame, mUsable, boxes);
@@ -161,7 +168,7 @@ class Judge {
     for (int m : members) {
       moments += mNodes.moments[m];
       volume += mNodes.graph.volume[m];
-      parts.points.push_back(&mNodes.hulls[m]);
+      parts.points.push_back(&mNodes.verdictHulls[m]);
       parts.extremes.push_back(&mNodes.extremes[m]);
     }
     Verdict v;

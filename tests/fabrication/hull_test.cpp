@@ -10,6 +10,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <map>
 #include <random>
 
 #include "hull_points.h"
@@ -176,6 +178,118 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
     }
   }
   EXPECT_GT(skipped, total / 4) << "the unions' filter dropped almost nothing: a weak test";
+}
+
+}  // namespace
+
+namespace {
+
+// The surface of the cube [0, n]^3, every face an n x n grid of squares split in two, outward,
+// vertices shared (integer coordinates: flat faces are exactly flat).
+struct GridCube {
+  std::vector<Vector3d> points;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+GridCube gridCube(int n) {
+  GridCube c;
+  std::map<std::array<int, 3>, int> index;
+  const auto vertex = [&](const std::array<int, 3>& p) {
+    const auto [it, added] = index.emplace(p, int(c.points.size()));
+    if (added) c.points.emplace_back(p[0], p[1], p[2]);
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          std::array<int, 4> q;
+          const int corners[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+          for (int k = 0; k < 4; ++k) {
+            std::array<int, 3> p{};
+            p[axis] = side * n;
+            p[u] = corners[k][0];
+            p[v] = corners[k][1];
+            q[k] = vertex(p);
+          }
+          // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+          if (side == 1) {
+            c.triangles.push_back({q[0], q[1], q[2]});
+            c.triangles.push_back({q[0], q[2], q[3]});
+          } else {
+            c.triangles.push_back({q[0], q[2], q[1]});
+            c.triangles.push_back({q[0], q[3], q[2]});
+          }
+        }
+    }
+  return c;
+}
+
+TEST(SurfaceHullPoints, DropsTheInsideOfFlatFacesAndKeepsEdgesAndCorners) {
+  const int n = 6;
+  const GridCube cube = gridCube(n);
+  const std::vector<Vector3d> kept =
+      polyfab::fabrication::detail::surfaceHullPoints(cube.points, cube.triangles);
+  // The vertices on the cube's edges remain (their fans bend), in input order; none inside a face.
+  std::vector<Vector3d> edges;
+  for (const auto& p : cube.points) {
+    int onBorder = 0;
+    for (int a = 0; a < 3; ++a) onBorder += p[a] == 0 || p[a] == n;
+    if (onBorder >= 2) edges.push_back(p);
+  }
+  EXPECT_EQ(kept, edges);
+  EXPECT_EQ(kept.size(), std::size_t(12 * (n - 1) + 8));
+  // The brute-force twin: every exact extreme point of the whole surface is kept.
+  for (const auto& e : extremePoints(cube.points))
+    EXPECT_NE(std::find(kept.begin(), kept.end(), e), kept.end()) << e.transpose();
+}
+
+TEST(SurfaceHullPoints, TurnedCubeKeepsTheHullToRounding) {
+  const GridCube cube = gridCube(5);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  const Eigen::Matrix3d turn =
+      Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().matrix();
+  std::vector<Vector3d> points;
+  for (const auto& p : cube.points) points.push_back(turn * p + Vector3d(3, -7, 11));
+  const std::vector<Vector3d> kept =
+      polyfab::fabrication::detail::surfaceHullPoints(points, cube.triangles);
+  EXPECT_EQ(kept.size(), std::size_t(12 * 4 + 8));  // rounding leaves the faces flat to 1e-9
+  // Every direction's support is the same to rounding, and every exact extreme point is kept
+  // or within rounding of a kept point's support.
+  for (int k = 0; k < 2000; ++k) {
+    const Vector3d d = Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    double all = -INFINITY, some = -INFINITY;
+    for (const auto& p : points) all = std::max(all, d.dot(p));
+    for (const auto& p : kept) some = std::max(some, d.dot(p));
+    ASSERT_LE(some, all);
+    ASSERT_GE(some, all - 1e-12 * 20) << k;
+  }
+}
+
+TEST(SurfaceHullPoints, KeepsOpenAndBentFans) {
+  // A flat square grid (open: its border fans are not closed) and the same grid folded along
+  // its middle line: only the flat closed fans go.
+  const int n = 4;
+  std::vector<Vector3d> flat, folded;
+  std::vector<std::array<int, 3>> triangles;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      flat.emplace_back(i, j, 0);
+      folded.emplace_back(i, j, i <= n / 2 ? 0.0 : double(i - n / 2));
+    }
+  const auto id = [&](int i, int j) { return i * (n + 1) + j; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  const auto keptOf = [&](const std::vector<Vector3d>& points) {
+    return polyfab::fabrication::detail::surfaceHullPoints(points, triangles).size();
+  };
+  EXPECT_EQ(keptOf(flat), std::size_t(4 * n));                 // the border only
+  EXPECT_EQ(keptOf(folded), std::size_t(4 * n + (n - 1)));  // and the fold's inner vertices
 }
 
 }  // namespace
