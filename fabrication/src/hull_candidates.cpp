@@ -25,6 +25,17 @@ std::vector<Plane> supportingPlanes(const std::vector<Eigen::Vector3d>& corners,
                                     double extent) {
   std::vector<Plane> planes;
   const std::size_t m = corners.size();
+  // Whether some corner is above the plane n . p = d by more than @a margin, and some below.
+  const auto sides = [&](const Eigen::Vector3d& n, double d, double margin) {
+    bool above = false, below = false;
+    for (std::size_t c = 0; c < m && !(above && below); ++c) {
+      const double s = n.dot(corners[c]) - d;
+      above = above || s > margin;
+      below = below || s < -margin;
+    }
+    return std::pair<bool, bool>(above, below);
+  };
+  const std::pair<bool, bool> kBoth(true, true);
   for (std::size_t i = 0; i < m; ++i)
     for (std::size_t j = i + 1; j < m; ++j)
       for (std::size_t k = j + 1; k < m; ++k) {
@@ -33,26 +44,12 @@ std::vector<Plane> supportingPlanes(const std::vector<Eigen::Vector3d>& corners,
         if (!(squared > 1e-24 * extent * extent * extent * extent)) continue;
         // Most triples have corners clearly on both sides: seen on the unit-less normal, with a
         // margin far above the rounding of that test, before the exact test below.
-        {
-          const double off = n.dot(corners[i]), clear = 2 * eps * std::sqrt(squared);
-          bool up = false, down = false;
-          for (std::size_t c = 0; c < m && !(up && down); ++c) {
-            const double s = n.dot(corners[c]) - off;
-            up = up || s > clear;
-            down = down || s < -clear;
-          }
-          if (up && down) continue;
-        }
+        if (sides(n, n.dot(corners[i]), 2 * eps * std::sqrt(squared)) == kBoth) continue;
         const double length = n.norm();
         if (!(length > 1e-12 * extent * extent)) continue;
         n /= length;
         const double d = n.dot(corners[i]);
-        bool above = false, below = false;
-        for (std::size_t c = 0; c < m && !(above && below); ++c) {
-          const double s = n.dot(corners[c]) - d;
-          above = above || s > eps;
-          below = below || s < -eps;
-        }
+        const auto [above, below] = sides(n, d, eps);
         if (above && below) continue;
         const Plane plane = above ? Plane{-n, -d} : Plane{n, d};
         // Coplanar corners give one plane many times: keep it once.
