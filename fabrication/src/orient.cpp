@@ -150,8 +150,8 @@ Orientation chooseOrientation(const PieceSoup& soup, const Eigen::Matrix3d& fram
   bool anyFits = false;
   for (const auto& o : all) anyFits = anyFits || o.fits;
   // The support of the candidates the choice looks at (those that fit, if any do), or of every
-  // one when they are all asked for.
-  // Each pose on its own (any thread): a piece's poses are as many tasks as pieces are.
+  // one when they are all asked for; each pose on its own (any thread: a plan often has fewer
+  // pieces than threads).
   const SupportScene scene(estimator, soup.points, soup.triangles);
   tbb::parallel_for(std::size_t(0), all.size(), [&](std::size_t i) {
     Orientation& o = all[i];

@@ -99,7 +99,8 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
     // Every file on its own, so on any thread: lib3mf spends ~1 s per million triangles.
     std::filesystem::create_directories(folder.file(output::layout::kPlanFolder));
     tbb::task_group files;
-    files.run([&] { fabrication::writePlan3mf(plan, folder.file(output::layout::kPlan3mf).string()); });
+    const std::string all = folder.file(output::layout::kPlan3mf).string();
+    files.run([&] { fabrication::writePlan3mf(plan, all); });
     files.run([&] { writePlanPieces(plan, folder.file(output::layout::kPlanFolder), options); });
     for (int k = 0; k < plan.plates; ++k)
       files.run([&, k] {

@@ -1,10 +1,9 @@
 // The Embree device must leave the process's TBB thread count alone: Embree turns a "threads=N"
 // configuration into a process-wide tbb::global_control for as long as the device lives.
+#include <gtest/gtest.h>
 #include <polyfab/detail/embree_device.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-
-#include <gtest/gtest.h>
 
 #include <array>
 #include <vector>
@@ -25,8 +24,8 @@ TEST(EmbreeDevice, LeavesTheThreadCountAlone) {
     Device device;
     Scene scene(device);
     RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3));
     auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), 1));
     const std::array<float, 9> corners{0, 0, 0, 1, 0, 0, 0, 1, 0};
