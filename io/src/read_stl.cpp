@@ -1,4 +1,9 @@
 // STL, binary or ASCII: a triangle soup, welded into a mesh by identical coordinates.
+#include <tbb/parallel_for.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -69,27 +74,101 @@ float loadFloat(const char* p) {
   return value;
 }
 
-Mesh readBinary(std::string_view data, const std::string& file, std::uint64_t count) {
+Eigen::Vector3d corner(std::string_view data, std::uint64_t t, int k) {
+  const char* record = data.data() + 84 + 50 * t + 12;  // after the facet normal
+  Eigen::Vector3d p;
+  for (int axis = 0; axis < 3; ++axis) p[axis] = loadFloat(record + 12 * k + 4 * axis);
+  return p;
+}
+
+[[noreturn]] void nonFinite(const std::string& file, std::uint64_t t, std::uint64_t k) {
+  throw InputError(file, 0,
+                   "non-finite coordinate in triangle " + std::to_string(t + 1) +
+                       " (binary STL, byte " + std::to_string(84 + 50 * t + 12 + 12 * k) + ")",
+                   "every coordinate must be a finite number");
+}
+
+/// One pass: every corner welded in file order.
+Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::uint64_t count) {
   Mesh mesh;
   Welder welder(count);
   mesh.faces.reserve(count);
   for (std::uint64_t t = 0; t < count; ++t) {
-    const char* record = data.data() + 84 + 50 * t + 12;  // after the facet normal
     std::vector<int> face(3);
     for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d p;
-      for (int axis = 0; axis < 3; ++axis) p[axis] = loadFloat(record + 12 * k + 4 * axis);
-      if (!p.allFinite())
-        throw InputError(file, 0,
-                         "non-finite coordinate in triangle " + std::to_string(t + 1) +
-                             " (binary STL, byte " + std::to_string(84 + 50 * t + 12 + 12 * k) +
-                             ")",
-                         "every coordinate must be a finite number");
+      const Eigen::Vector3d p = corner(data, t, k);
+      if (!p.allFinite()) nonFinite(file, t, std::uint64_t(k));
       face[std::size_t(k)] = welder.add(p, mesh);
     }
     mesh.faces.push_back(std::move(face));
   }
   return mesh;
+}
+
+}  // namespace
+
+// Blocks of triangles decoded and welded on any thread, each into its own vertices in order of
+// first use; then the blocks' vertices welded into the mesh in block order, which numbers every
+// vertex as one pass over the file does (a vertex is first used in the first block that uses
+// it, in that block's order); then the faces renumbered on any thread. On one thread (or one
+// block) the one pass, which is quicker alone.
+Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t count,
+                   bool inBlocks) {
+  constexpr std::uint64_t kBlock = std::uint64_t(1) << 15;
+  if (!inBlocks) return readBinaryInOnePass(data, file, count);
+  constexpr std::uint64_t kNone = ~std::uint64_t(0);
+  struct Block {
+    Mesh vertices;              ///< its own, in order of first use
+    std::vector<int> corners;   ///< 3 per triangle, into vertices
+    std::uint64_t bad = kNone;  ///< its first non-finite corner: triangle * 3 + corner
+  };
+  std::vector<Block> blocks(std::size_t((count + kBlock - 1) / kBlock));
+  tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
+    Block& block = blocks[b];
+    const std::uint64_t first = b * kBlock, last = std::min(count, first + kBlock);
+    Welder welder(last - first);
+    block.corners.reserve(3 * (last - first));
+    for (std::uint64_t t = first; t < last; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = corner(data, t, k);
+        if (!p.allFinite()) {
+          block.bad = 3 * t + std::uint64_t(k);
+          return;
+        }
+        block.corners.push_back(welder.add(p, block.vertices));
+      }
+    }
+  });
+  for (const Block& block : blocks)
+    if (block.bad != kNone) nonFinite(file, block.bad / 3, block.bad % 3);
+  Mesh mesh;
+  Welder welder(count);
+  std::vector<std::vector<int>> global(blocks.size());  // per block: its vertex -> the mesh's
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    global[b].reserve(blocks[b].vertices.points.size());
+    for (const Eigen::Vector3d& p : blocks[b].vertices.points)
+      global[b].push_back(welder.add(p, mesh));
+    blocks[b].vertices.points = {};
+  }
+  mesh.faces.resize(count);
+  tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
+    const std::vector<int>& corners = blocks[b].corners;
+    const std::vector<int>& to = global[b];
+    for (std::size_t i = 0; i + 2 < corners.size(); i += 3)
+      mesh.faces[b * kBlock + i / 3] = {to[std::size_t(corners[i])],
+                                        to[std::size_t(corners[i + 1])],
+                                        to[std::size_t(corners[i + 2])]};
+  });
+  return mesh;
+}
+
+namespace {
+
+Mesh readBinary(std::string_view data, const std::string& file, std::uint64_t count) {
+  const std::size_t threads =
+      std::min(std::size_t(tbb::this_task_arena::max_concurrency()),
+               tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  return readBinaryStl(data, file, count, threads > 1);
 }
 
 void expectWord(Scanner& s, std::string_view word) {

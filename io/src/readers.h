@@ -5,6 +5,7 @@
 
 #include <polyfab/io/mesh.h>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -24,5 +25,10 @@ Mesh readMedit(std::string_view data, const std::string& file);
 Mesh readVtk(std::string_view data, const std::string& file);
 /// STL, ASCII or binary, identical vertices welded in order of first use.
 Mesh readStl(std::string_view data, const std::string& file);
+/// The @a count triangles of a binary STL (@a data the whole file), welded in blocks of
+/// triangles in parallel with @a inBlocks (as readStl() does on more than one thread), else in
+/// one pass over the file: the same mesh and errors either way.
+Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t count,
+                   bool inBlocks);
 
 }  // namespace polyfab::io::detail

@@ -304,4 +304,48 @@ TEST(ParallelObj, ErrorsInLateChunksNameTheirLine) {
   }
 }
 
+// Binary STL in blocks against one pass: random soups over few distinct corners (so corners
+// repeat within and across the blocks of 32768 triangles, -0 among them), same mesh; the first
+// non-finite corner named alike wherever it is.
+TEST(ParallelStl, BlocksAgreeWithTheOnePassReader) {
+  std::mt19937 rng(5);
+  std::vector<Eigen::Vector3f> corners;
+  for (int i = 0; i < 40000; ++i) {
+    const unsigned z = rng() % 3;
+    corners.emplace_back(float(rng() % 50), float(rng() % 50) - 25.0f,
+                         z == 0 ? -0.0f : z == 1 ? 0.0f : 0.5f);
+  }
+  std::vector<std::array<Eigen::Vector3f, 3>> triangles(100000);
+  for (auto& t : triangles)
+    for (auto& p : t) p = corners[rng() % corners.size()];
+  const std::string bytes = binaryStl(triangles);
+  const Mesh blocks = detail::readBinaryStl(bytes, "r.stl", triangles.size(), true);
+  const Mesh onePass = detail::readBinaryStl(bytes, "r.stl", triangles.size(), false);
+  expectSame(blocks, onePass);
+  EXPECT_EQ(blocks.faces.size(), triangles.size());
+  EXPECT_LT(blocks.points.size(), corners.size());  // welded
+  for (const auto& p : blocks.points) EXPECT_FALSE(std::signbit(p.z()));  // -0 welds to +0
+  expectSame(readMeshFromMemory(bytes, MeshFormat::Stl, "r.stl"), onePass);
+  // The first non-finite corner, in a late block and then also in an earlier one.
+  std::string broken = bytes;
+  const float nan = NAN;
+  const auto poison = [&](std::uint64_t t, int k) {
+    std::memcpy(&broken[std::size_t(84 + 50 * t + 12 + 12 * std::uint64_t(k) + 4)], &nan, 4);
+  };
+  const auto errorOf = [&](bool inBlocks) {
+    try {
+      detail::readBinaryStl(broken, "b.stl", triangles.size(), inBlocks);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  poison(90001, 2);
+  EXPECT_NE(errorOf(true).find("triangle 90002"), std::string::npos) << errorOf(true);
+  EXPECT_EQ(errorOf(true), errorOf(false));
+  poison(40000, 1);
+  EXPECT_NE(errorOf(true).find("triangle 40001"), std::string::npos) << errorOf(true);
+  EXPECT_EQ(errorOf(true), errorOf(false));
+}
+
 }  // namespace
