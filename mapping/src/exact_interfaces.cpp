@@ -36,28 +36,16 @@ int planeOf(const std::array<std::vector<double>, 3>& planes, int a, double x) {
 std::map<PlaneKey, std::set<std::array<int, 2>>> skinCutEdges(
     const std::array<std::vector<double>, 3>& planes, const Pieces& pieces) {
   const auto& L = pieces.exactLatticePoints;
-  std::vector<std::uint8_t> bits(L.size(), 0);  // bit a: coordinate a is a cut plane
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, L.size(), 16384), [&](const auto& range) {
-    for (std::size_t v = range.begin(); v != range.end(); ++v)
-      for (int a = 0; a < 3; ++a)
-        if (planeOf(planes, a, L[v][a]) >= 0) bits[v] |= std::uint8_t(1 << a);
-  });
-  auto onPlane = [&](int u, int v) {
-    for (int a = 0; a < 3; ++a)
-      if ((bits[u] >> a & 1) && L[u][a] == L[v][a]) return true;
-    return false;
-  };
+  const CutPlaneVertices cut(planes, L);
   using Found = std::vector<std::pair<PlaneKey, std::array<int, 2>>>;
   std::vector<Found> found(pieces.pieces.size());
   tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
     // Directed edges on some cut plane (the reverse of one is on it too), sorted and distinct.
     std::vector<std::array<int, 2>> directed;
     for (const auto& t : pieces.pieces[p].triangles) {
-      // No two corners on a plane of one axis (most skin triangles): no edge on a plane.
-      const int b0 = bits[t[0]], b1 = bits[t[1]], b2 = bits[t[2]];
-      if (!((b0 & b1) | (b1 & b2) | (b2 & b0))) continue;
+      if (!cut.mayHaveEdgeOnPlane(t)) continue;
       for (int k = 0; k < 3; ++k)
-        if (onPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
+        if (cut.edgeOnPlane(t[k], t[(k + 1) % 3])) directed.push_back({t[k], t[(k + 1) % 3]});
     }
     std::sort(directed.begin(), directed.end());
     directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
@@ -360,6 +348,18 @@ class SurfaceInterfaces {
 void addSurfaceInterfaces(const std::array<std::vector<double>, 3>& planes, const PieceAt& pieceAt,
                           const ExactOptions& options, Pieces& pieces) {
   SurfaceInterfaces(planes, pieceAt, options, pieces).run();
+}
+
+CutPlaneVertices::CutPlaneVertices(const std::array<std::vector<double>, 3>& planes,
+                                   const std::vector<Vector3d>& lattice)
+    : mLattice(lattice), mBits(lattice.size(), 0) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lattice.size(), 16384),
+                    [&](const auto& range) {
+                      for (std::size_t v = range.begin(); v != range.end(); ++v)
+                        for (int a = 0; a < 3; ++a)
+                          if (planeOf(planes, a, lattice[v][a]) >= 0)
+                            mBits[v] |= std::uint8_t(1 << a);
+                    });
 }
 
 }  // namespace polyfab::mapping::detail

@@ -1,7 +1,6 @@
 #include "stitch.h"
 
 #include <polyfab/detail/union_find.h>
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -208,28 +207,14 @@ std::size_t closeHoles(const std::vector<std::pair<Edge, int>>& open, Pieces& pi
 }  // namespace
 
 std::size_t stitchSeams(const std::array<std::vector<double>, 3>& planes, Pieces& pieces) {
-  const auto& L = pieces.exactLatticePoints;
-  std::vector<std::uint8_t> onPlane(L.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, L.size(), 16384), [&](const auto& range) {
-    for (std::size_t v = range.begin(); v != range.end(); ++v)
-      for (int a = 0; a < 3; ++a)
-        if (std::binary_search(planes[a].begin(), planes[a].end(), L[v][a])) onPlane[v] |= 1 << a;
-  });
-  // Seam edges: both ends on one cut plane (so v -> u too).
-  const auto seam = [&](int u, int v) {
-    for (int a = 0; a < 3; ++a)
-      if ((onPlane[u] >> a & 1) && L[u][a] == L[v][a]) return true;
-    return false;
-  };
-  // No two corners on a plane of one axis (most skin triangles): no seam edge.
-  const auto twoOnPlane = [&](const std::array<int, 3>& t) {
-    const int b0 = onPlane[t[0]], b1 = onPlane[t[1]], b2 = onPlane[t[2]];
-    return ((b0 & b1) | (b1 & b2) | (b2 & b0)) != 0;
-  };
+  // Seam edges: both ends on one cut plane (the vertices before any patch).
+  const CutPlaneVertices cut(planes, pieces.exactLatticePoints);
+  const auto seam = [&](int u, int v) { return cut.edgeOnPlane(u, v); };
+  const auto reach = [&](const std::array<int, 3>& t) { return cut.mayHaveEdgeOnPlane(t); };
   // Each piece's open seam edges in parallel, gathered in piece order.
   std::vector<std::vector<Edge>> pieceOpen(pieces.pieces.size());
   tbb::parallel_for(std::size_t(0), pieces.pieces.size(), [&](std::size_t p) {
-    pieceOpen[p] = openEdges(pieces.pieces[p], seam, twoOnPlane);
+    pieceOpen[p] = openEdges(pieces.pieces[p], seam, reach);
   });
   std::vector<std::pair<Edge, int>> open;  // (edge, piece), sorted by edge
   for (std::size_t p = 0; p < pieces.pieces.size(); ++p)
