@@ -40,10 +40,10 @@ void writePieces3mf(const mapping::Pieces& pieces, io::OutputFolder& folder) {
   }
 }
 
-// The plan's pieces as files (mm): in print pose with @c orient, else assembled.
+// The plan's pieces as files (mm) in @a dir (which exists): in print pose with @c orient, else
+// assembled.
 void writePlanPieces(const fabrication::Plan& plan, const std::filesystem::path& dir,
                      const OutputOptions& options) {
-  std::filesystem::create_directories(dir);
   for (const auto& p : plan.pieces) {
     const std::vector<Eigen::Vector3d> points =
         options.orient ? plan.posedPoints(p.id) : p.mesh.points;
@@ -97,11 +97,12 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
     auto& plates = report["print"]["plate_files"] = nlohmann::ordered_json::array();
     for (int k = 0; k < plan.plates; ++k) plates.push_back(output::layout::plateFileName(k));
     // Every file on its own, so on any thread: lib3mf spends ~1 s per million triangles.
-    std::filesystem::create_directories(folder.file(output::layout::kPlanFolder));
+    const std::filesystem::path printFolder = folder.file(output::layout::kPlanFolder);
+    std::filesystem::create_directories(printFolder);  // before the plates and pieces in it
     tbb::task_group files;
     const std::string all = folder.file(output::layout::kPlan3mf).string();
     files.run([&] { fabrication::writePlan3mf(plan, all); });
-    files.run([&] { writePlanPieces(plan, folder.file(output::layout::kPlanFolder), options); });
+    files.run([&] { writePlanPieces(plan, printFolder, options); });
     for (int k = 0; k < plan.plates; ++k)
       files.run([&, k] {
         fabrication::writePlate3mf(plan, k, folder.file(output::layout::plateFileName(k)).string());
