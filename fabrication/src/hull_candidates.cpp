@@ -1,3 +1,4 @@
+#include <polyfab/detail/rows.h>
 #include <polyfab/fabrication/fit.h>
 
 #include <Eigen/Geometry>
@@ -5,8 +6,6 @@
 #include <array>
 #include <cmath>
 #include <numeric>
-
-#include <polyfab/detail/rows.h>
 
 #include "hull_points.h"
 
@@ -159,14 +158,14 @@ std::vector<Eigen::Vector3d> surfaceHullPoints(const std::vector<Eigen::Vector3d
   });
   std::vector<Eigen::Vector3d> out;
   out.reserve(points.size());
-  std::vector<std::pair<int, int>> link;  // per triangle of the fan: (next, previous) vertex
-  std::vector<int> next, previous;
+  std::vector<int> next, previous;  // per triangle of the fan: the vertex after v, before v
   for (std::size_t v = 0; v < points.size(); ++v) {
     const auto fan = around[v];
     bool inside = fan.size() >= 3;
     const Eigen::Vector3d& first = inside ? normal[std::size_t(*fan.begin())] : points[v];
     const double firstNorm = first.norm();
-    link.clear();
+    next.clear();
+    previous.clear();
     for (int t : fan) {
       if (!inside) break;
       const Eigen::Vector3d& n = normal[std::size_t(t)];
@@ -175,16 +174,11 @@ std::vector<Eigen::Vector3d> surfaceHullPoints(const std::vector<Eigen::Vector3d
                n.cross(first).norm() <= 1e-9 * norm * firstNorm;
       const auto& f = triangles[std::size_t(t)];
       const int k = f[0] == int(v) ? 0 : f[1] == int(v) ? 1 : 2;
-      link.emplace_back(f[(k + 1) % 3], f[(k + 2) % 3]);
+      next.push_back(f[(k + 1) % 3]);
+      previous.push_back(f[(k + 2) % 3]);
     }
     // Closed: every neighbour is once the next and once the previous vertex of a triangle.
     if (inside) {
-      next.clear();
-      previous.clear();
-      for (const auto& [a, b] : link) {
-        next.push_back(a);
-        previous.push_back(b);
-      }
       std::sort(next.begin(), next.end());
       std::sort(previous.begin(), previous.end());
       inside = next == previous && std::adjacent_find(next.begin(), next.end()) == next.end();

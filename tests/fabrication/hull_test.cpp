@@ -288,7 +288,7 @@ TEST(SurfaceHullPoints, KeepsOpenAndBentFans) {
   const auto keptOf = [&](const std::vector<Vector3d>& points) {
     return polyfab::fabrication::detail::surfaceHullPoints(points, triangles).size();
   };
-  EXPECT_EQ(keptOf(flat), std::size_t(4 * n));                 // the border only
+  EXPECT_EQ(keptOf(flat), std::size_t(4 * n));              // the border only
   EXPECT_EQ(keptOf(folded), std::size_t(4 * n + (n - 1)));  // and the fold's inner vertices
 }
 
