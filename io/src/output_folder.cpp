@@ -43,7 +43,8 @@ OutputFolder::~OutputFolder() {
   }
 }
 
-std::vector<std::string> OutputFolder::commit() {
+std::vector<std::string> OutputFolder::commit(
+    const std::function<bool(const std::string&)>& stale) {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(mStage, ec))
@@ -56,10 +57,36 @@ std::vector<std::string> OutputFolder::commit() {
     mCommitted = true;
     return names;
   }
+  // The target's entries that go: those with a staged name and the stale ones, moved aside first
+  // (a folder cannot be renamed onto a non-empty one), and back if one of them cannot be.
+  std::vector<std::string> retired;
+  for (const auto& entry : fs::directory_iterator(mTarget, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (std::binary_search(names.begin(), names.end(), name) || (stale && stale(name)))
+      retired.push_back(name);
+  }
+  if (ec) throw IoError("cannot list " + mTarget.string() + ": " + ec.message());
+  std::sort(retired.begin(), retired.end());
+  const fs::path aside = mStage.string() + "-old";
+  if (!retired.empty()) {
+    fs::create_directory(aside, ec);
+    if (ec)
+      throw IoError("cannot write into " + aside.parent_path().string() + ": " + ec.message());
+  }
+  for (std::size_t i = 0; i < retired.size(); ++i) {
+    fs::rename(mTarget / retired[i], aside / retired[i], ec);
+    if (!ec) continue;
+    const std::string why = ec.message();
+    for (std::size_t j = 0; j < i; ++j) fs::rename(aside / retired[j], mTarget / retired[j], ec);
+    fs::remove_all(aside, ec);
+    throw IoError("cannot replace " + (mTarget / retired[i]).string() + ": " + why +
+                  " (close what holds it, or choose another output folder)");
+  }
   for (const auto& name : names) {
     fs::rename(mStage / name, mTarget / name, ec);
     if (ec) throw IoError("cannot write " + (mTarget / name).string() + ": " + ec.message());
   }
+  if (!retired.empty()) fs::remove_all(aside, ec);
   fs::remove_all(mStage, ec);
   mCommitted = true;
   return names;

@@ -139,6 +139,25 @@ std::string pieceFileName(int id, OutputFormat format) {
   return pieceName(id) + "." + toString(format);
 }
 
+bool isPieceFileName(const std::string& name) {
+  const std::size_t dot = name.rfind('.');
+  if (dot == std::string::npos || name.compare(0, 6, "piece_") != 0 || dot < 9) return false;
+  if (!std::all_of(name.begin() + 6, name.begin() + std::ptrdiff_t(dot),
+                   [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  const std::string ext = name.substr(dot + 1);
+  for (const auto& format : kFormats)
+    if (ext == format.name) return true;
+  return false;
+}
+
+bool isOutputName(const std::string& name) {
+  for (const char* own : {layout::kPieces, layout::kExploded, layout::kCuboids, layout::kReport,
+                          layout::kPreview, layout::kPlan3mf, layout::kPlanFolder})
+    if (name == own) return true;
+  return isPieceFileName(name);
+}
+
 Eigen::Vector3f pieceColor(int id) {
   // Golden-ratio hue steps, fixed saturation / value: distinct and independent of the count.
   const double golden = 0.618033988749895;
@@ -313,7 +332,7 @@ std::vector<std::string> writePieces(const fs::path& outdir, const mapping::Piec
       [&] { explodedFaces.write(folder.file(layout::kExploded), explodedPoints, exploded); });
   done(layout::kPieces);
   done(layout::kExploded);
-  return folder.commit();
+  return folder.commit(isPieceFileName);  // no piece files of an earlier run left beside these
 }
 
 }  // namespace polyfab::output

@@ -137,7 +137,7 @@ std::vector<std::string> writeOutputs(const Result& result, const std::filesyste
     output::writePng(folder.file(output::layout::kPreview), image);
   }
   if (!options.reportCopy.empty()) writeJsonFile(options.reportCopy, report);
-  return folder.commit();
+  return folder.commit(output::isOutputName);  // nothing of an earlier run left beside these
 }
 
 void writeReport(const Result& result, const std::filesystem::path& path, bool timings) {

@@ -1,5 +1,6 @@
 #include <polyfab/io/error.h>
 #include <polyfab/io/mesh_io.h>
+#include <polyfab/io/output_folder.h>
 
 #include <algorithm>
 #include <array>
@@ -863,6 +864,46 @@ TEST(Io, ReadsHuangSurfacePairs) {
     }
     EXPECT_EQ(a.faces, b.faces) << pair.name;
   }
+}
+
+// Committing into an existing folder: same-named entries replaced (a folder too), stale ones
+// removed, the others kept, no staging folders left.
+TEST(OutputFolder, CommitReplacesFoldersAndDropsStaleEntries) {
+  TempDir dir;
+  const fs::path target = dir / "out";
+  fs::create_directories(target / "print" / "deep");
+  writeText(target / "print" / "old.txt", "old");
+  writeText(target / "print" / "deep" / "older.txt", "older");
+  writeText(target / "report.json", "old report");
+  writeText(target / "piece_009.obj", "stale");
+  writeText(target / "mine.txt", "kept");
+  {
+    OutputFolder folder(target);
+    fs::create_directories(folder.file("print"));
+    writeText(folder.file("print/new.txt"), "new");
+    writeText(folder.file("report.json"), "new report");
+    const auto names =
+        folder.commit([](const std::string& name) { return name.rfind("piece_", 0) == 0; });
+    EXPECT_EQ(names, (std::vector<std::string>{"print", "report.json"}));
+  }
+  EXPECT_EQ(readText(target / "report.json"), "new report");
+  EXPECT_EQ(readText(target / "print" / "new.txt"), "new");
+  EXPECT_FALSE(fs::exists(target / "print" / "old.txt"));
+  EXPECT_FALSE(fs::exists(target / "print" / "deep"));
+  EXPECT_FALSE(fs::exists(target / "piece_009.obj"));
+  EXPECT_EQ(readText(target / "mine.txt"), "kept");
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename());
+  EXPECT_EQ(left, std::vector<std::string>{"out"});
+  // Without a stale test nothing else goes.
+  writeText(target / "piece_001.obj", "kept too");
+  {
+    OutputFolder folder(target);
+    writeText(folder.file("report.json"), "newer");
+    folder.commit();
+  }
+  EXPECT_EQ(readText(target / "piece_001.obj"), "kept too");
+  EXPECT_EQ(readText(target / "report.json"), "newer");
 }
 
 }  // namespace

@@ -393,6 +393,21 @@ TEST(Cli, PrinterPlansThePrint) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_FALSE(readJson(plain / "report.json").contains("print"));
   EXPECT_FALSE(fs::exists(plain / "pieces.3mf"));
+  // The same command again into its own folder (print/ in it) gives the same files; a run
+  // without --printer then leaves no print plan of the earlier run, and the user's files alone.
+  writeText(dir / "notes.txt", "mine");
+  r = runCli({"decompose", u.model, u.polycube, "-o", dir.string(), "--printer", "180x180x180",
+              "--model-size", "300", "--no-timings", "-q", "-j", "1"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(readText(dir / "pieces.3mf"), readText(again / "pieces.3mf"));
+  EXPECT_EQ(readText(dir / "report.json"), readText(again / "report.json"));
+  EXPECT_EQ(readText(dir / "print" / "plate_01.3mf"), readText(again / "print" / "plate_01.3mf"));
+  r = runCli({"decompose", u.model, u.polycube, "-o", dir.string(), "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(readJson(dir / "report.json").contains("print"));
+  EXPECT_FALSE(fs::exists(dir / "print"));
+  EXPECT_FALSE(fs::exists(dir / "pieces.3mf"));
+  EXPECT_EQ(readText(dir / "notes.txt"), "mine");
 }
 
 TEST(Cli, BadPrintOptionsGiveOneLine) {

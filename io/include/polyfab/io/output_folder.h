@@ -4,6 +4,7 @@
 ///        moved into it only on commit(), so a failed run leaves no partial output.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,14 @@ class OutputFolder {
 
   /// Move every staged file into the target folder (created if missing: then the whole staging
   /// folder is renamed in one step). Returns the file names, sorted.
-  /// @throw IoError when a file cannot be moved.
-  std::vector<std::string> commit();
+  ///
+  /// An existing target keeps its other entries, except those @a stale names (an earlier run's
+  /// outputs that this one did not write, e.g. piece files past this run's count), which are
+  /// removed. Entries of the target with a staged name are replaced, folders too (an earlier
+  /// run's print/). Replaced and stale entries are first moved aside together; if one cannot be,
+  /// the target is left as it was.
+  /// @throw IoError when an entry cannot be moved.
+  std::vector<std::string> commit(const std::function<bool(const std::string&)>& stale = {});
 
  private:
   std::filesystem::path mTarget;

@@ -38,6 +38,13 @@ std::string pieceName(int id);
 /// @brief Name of piece @a id's file: piece_NNN.<format>, NNN zero-padded to 3 digits or more.
 std::string pieceFileName(int id, OutputFormat format);
 
+/// @brief Whether @a name is a piece file's name: piece_NNN.<format> of any format.
+bool isPieceFileName(const std::string& name);
+
+/// @brief Whether @a name is one of the output folder's own entries (the layout's names, piece
+///        files, the print folder): what an earlier run may have left that this run replaces.
+bool isOutputName(const std::string& name);
+
 /// @brief Stable colour of piece @a id (golden-ratio hues), RGB in [0,1].
 Eigen::Vector3f pieceColor(int id);
 
