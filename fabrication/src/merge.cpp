@@ -10,6 +10,7 @@
 #include <queue>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace polyfab::fabrication {
 
@@ -277,6 +278,14 @@ Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test) {
 namespace {
 
 struct Exact {
+  Exact(const MergeGraph& graph, const ClusterTest& t, const MergeOptions& o, Partition start)
+      : g(graph),
+        test(t),
+        options(o),
+        nb(neighbourLists(graph)),
+        local(graph.size(), -1),
+        best(std::move(start)) {}
+
   const MergeGraph& g;
   const ClusterTest& test;
   const MergeOptions& options;
@@ -287,6 +296,34 @@ struct Exact {
   Partition best;
   long visited = 0;
   bool outOfBudget = false;
+  // Every set's verdict once judged: the search asks for the same sets from many branches.
+  std::unordered_map<std::uint32_t, ClusterVerdict> judged;
+  // The sets a walk has seen: stamps over all 2^n sets for small n (sized once, a new stamp per
+  // walk instead of clearing), a hash set above.
+  struct Marks {
+    std::vector<std::uint32_t> stamps;
+    std::unordered_set<std::uint32_t> sparse;
+    std::uint32_t stamp = 0;
+    void newWalk(std::size_t nodes) {
+      if (nodes > 20) {
+        sparse.clear();
+        return;
+      }
+      if (stamps.empty()) stamps.assign(std::size_t(1) << nodes, 0);
+      if (++stamp == 0) {
+        std::fill(stamps.begin(), stamps.end(), 0);
+        stamp = 1;
+      }
+    }
+    /// Whether @a set is new to this walk; marks it.
+    bool mark(std::uint32_t set) {
+      if (stamps.empty()) return sparse.insert(set).second;
+      if (stamps[set] == stamp) return false;
+      stamps[set] = stamp;
+      return true;
+    }
+  };
+  Marks queued, seen;
 
   double areaOut(std::uint32_t set, std::uint32_t open) const {
     double a = 0;
@@ -333,30 +370,34 @@ struct Exact {
   // The verdicts of every set that growing {v} within @a open one neighbour at a time while it
   // fits reaches: level by level, each level's sets tested concurrently (the test is a pure
   // function of the set, so the verdicts do not depend on the threads).
-  std::unordered_map<std::uint32_t, ClusterVerdict> reachable(int v, std::uint32_t open) const {
+  std::unordered_map<std::uint32_t, ClusterVerdict> reachable(int v, std::uint32_t open) {
     std::unordered_map<std::uint32_t, ClusterVerdict> verdicts;
     std::vector<std::uint32_t> level{1u << v};
-    std::vector<std::uint8_t> queued(std::size_t(1) << nodes.size(), 0);
-    queued[1u << v] = 1;
+    queued.newWalk(nodes.size());
+    queued.mark(1u << v);
     while (!level.empty()) {
       // A set with a subset that does not fit does not fit either (fits is monotone): only the
-      // others are tested.
-      std::vector<ClusterVerdict> judged(level.size());
+      // others are tested, those judged before from the record.
+      std::vector<ClusterVerdict> levelVerdicts(level.size());
       std::vector<std::size_t> tested;
-      for (std::size_t i = 0; i < level.size(); ++i)
-        if (!hasUnfitSubset(level[i], verdicts)) tested.push_back(i);
+      for (std::size_t i = 0; i < level.size(); ++i) {
+        if (hasUnfitSubset(level[i], verdicts)) continue;
+        const auto it = judged.find(level[i]);
+        if (it != judged.end())
+          levelVerdicts[i] = it->second;
+        else
+          tested.push_back(i);
+      }
       tbb::parallel_for(std::size_t(0), tested.size(), [&](std::size_t k) {
-        judged[tested[k]] = judge(test, members(level[tested[k]]));
+        levelVerdicts[tested[k]] = judge(test, members(level[tested[k]]));
       });
+      for (std::size_t i : tested) judged.emplace(level[i], levelVerdicts[i]);
       std::vector<std::uint32_t> next;
       for (std::size_t i = 0; i < level.size(); ++i) {
-        verdicts.emplace(level[i], judged[i]);
-        if (!judged[i].fits) continue;
+        verdicts.emplace(level[i], levelVerdicts[i]);
+        if (!levelVerdicts[i].fits) continue;
         forEachGrowth(level[i], open, [&](std::uint32_t t) {
-          if (!queued[t]) {
-            queued[t] = 1;
-            next.push_back(t);
-          }
+          if (queued.mark(t)) next.push_back(t);
         });
       }
       level = std::move(next);
@@ -370,8 +411,8 @@ struct Exact {
     const auto verdicts = reachable(v, open);
     std::vector<std::pair<std::uint32_t, ClusterVerdict>> found;
     std::vector<std::uint32_t> stack{1u << v};
-    std::vector<std::uint8_t> seen(std::size_t(1) << nodes.size(), 0);
-    seen[1u << v] = 1;
+    seen.newWalk(nodes.size());
+    seen.mark(1u << v);
     while (!stack.empty()) {
       const std::uint32_t s = stack.back();
       stack.pop_back();
@@ -379,10 +420,7 @@ struct Exact {
       if (!verdict.fits) continue;
       if (verdict.accept) found.emplace_back(s, verdict);
       forEachGrowth(s, open, [&](std::uint32_t t) {
-        if (!seen[t]) {
-          seen[t] = 1;
-          stack.push_back(t);
-        }
+        if (seen.mark(t)) stack.push_back(t);
       });
     }
     // Larger clusters first: good solutions early.
@@ -435,8 +473,7 @@ Partition mergeExact(const MergeGraph& graph, const ClusterTest& test, const Par
                      const MergeOptions& options) {
   if (graph.size() > 31)
     throw GeometryError("mergeExact() takes at most 31 nodes; use mergeClusters()");
-  Exact e{graph, test, options, neighbourLists(graph), {}, std::vector<int>(graph.size(), -1), {},
-          start, 0,    false};
+  Exact e(graph, test, options, start);
   for (std::size_t i = 0; i < graph.size(); ++i) {
     e.local[i] = int(i);
     e.nodes.push_back(int(i));
