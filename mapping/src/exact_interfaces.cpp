@@ -73,6 +73,7 @@ class SurfaceInterfaces {
 
   void run() {
     mSegments = skinCutEdges(mPlanes, mPieces);
+    findGapSheets();
     setSpacings();
     addLines();
     // Each plane's triangulation on its own (in parallel), merged in plane order.
@@ -87,6 +88,63 @@ class SurfaceInterfaces {
   }
 
  private:
+  // Skin lying in a cut plane, facing the piece across it (inside cells on both sides): the wall
+  // of a notch thinner than a cell (rockerArm: an unaligned sliver and a wall on the plane), or
+  // the two walls of a thin gap that snapping closed. The cells do not see it, but the pieces
+  // meet skin there, not each other: an interface over it would cover the wall twice.
+  struct GapSheet {
+    int piece = -1, side = 0;  ///< the piece and its outward side along the plane's axis
+    Eigen::Vector2d corners[3];
+  };
+  void findGapSheets() {
+    const auto& L = mPieces.exactLatticePoints;
+    for (std::size_t p = 0; p < mPieces.pieces.size(); ++p) {
+      const PieceMesh& mesh = mPieces.pieces[p];
+      for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        if (mesh.triangleTags[f] != FaceTag::Skin) continue;
+        const auto& t = mesh.triangles[f];
+        for (int a = 0; a < 3; ++a) {
+          if (L[t[0]][a] != L[t[1]][a] || L[t[0]][a] != L[t[2]][a]) continue;
+          const int j = planeOf(mPlanes, a, L[t[0]][a]);
+          if (j < 0) continue;
+          const int u = (a + 1) % 3, v = (a + 2) % 3;
+          const Vector3d& p0 = L[t[0]];
+          const double area = (L[t[1]][u] - p0[u]) * (L[t[2]][v] - p0[v]) -
+                              (L[t[1]][v] - p0[v]) * (L[t[2]][u] - p0[u]);
+          const int side = (area > 0) - (area < 0);
+          if (side == 0) continue;
+          Vector3d lo = (p0 + L[t[1]] + L[t[2]]) / 3, hi = lo;
+          lo[a] -= 0.25, hi[a] += 0.25;
+          const int below = mPieceAt(lo), above = mPieceAt(hi);
+          if (below < 0 || above < 0 || below == above) continue;
+          if (int(p) != (side > 0 ? below : above)) continue;  // facing the other piece
+          GapSheet g;
+          g.piece = int(p), g.side = side;
+          for (int k = 0; k < 3; ++k) g.corners[k] = Eigen::Vector2d(L[t[k]][u], L[t[k]][v]);
+          mGapSheets[{a, j}].push_back(g);
+        }
+      }
+    }
+  }
+  // Whether @a c (in the plane's coordinates) lies on a gap sheet of @a piece facing @a side.
+  bool onGapSheet(const std::vector<GapSheet>& sheets, int piece, int side,
+                  const Eigen::Vector2d& c) const {
+    const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                          const Eigen::Vector2d& b) {
+      return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+    };
+    for (const GapSheet& g : sheets) {
+      if (g.piece != piece || g.side != side) continue;
+      const double d0 = cross(g.corners[0], g.corners[1], c),
+                   d1 = cross(g.corners[1], g.corners[2], c),
+                   d2 = cross(g.corners[2], g.corners[0], c);
+      // On an edge counts: a triangle of the plane's triangulation lies inside the sheets'
+      // outline or outside it, so its centroid may meet only an edge between two sheets.
+      if ((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0)) return true;
+    }
+    return false;
+  }
+
   int newVertex(const Vector3d& lattice) {
     mPieces.points.push_back(Vector3d::Zero());
     mPieces.exactLatticePoints.push_back(lattice);
@@ -279,6 +337,7 @@ class SurfaceInterfaces {
         global[i] = newVertex(p);
       }
     }
+    const auto gaps = mGapSheets.find(key);
     for (std::size_t t = 0; t < r.triangles.size(); ++t) {
       if (r.levels[t] <= 0) continue;
       const auto& tri = r.triangles[t];
@@ -289,6 +348,11 @@ class SurfaceInterfaces {
       lo[a] = value - 0.25, hi[a] = value + 0.25;
       const int pa = mPieceAt(lo), pb = mPieceAt(hi);
       if (pa < 0 || pb < 0 || pa == pb) continue;
+      if (gaps != mGapSheets.end()) {  // on a wall in the plane: no interface there
+        const Eigen::Vector2d flat(c[u], c[v]);
+        if (onGapSheet(gaps->second, pa, 1, flat) || onGapSheet(gaps->second, pb, -1, flat))
+          continue;
+      }
       const std::array<int, 3> g{global[tri[0]], global[tri[1]], global[tri[2]]};
       add(pa, g, pb);
       add(pb, {g[0], g[2], g[1]}, pa);
@@ -341,6 +405,7 @@ class SurfaceInterfaces {
   double mDefaultSpacing = 1;
   std::set<std::array<int, 2>> mLineSegments;  ///< segments on cut lines (shared by two planes)
   std::map<std::array<int, 4>, std::set<int>> mPatches;
+  std::map<PlaneKey, std::vector<GapSheet>> mGapSheets;  ///< see findGapSheets()
 };
 
 }  // namespace
