@@ -4,12 +4,16 @@
 #include <polyfab/io/error.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
+#include <queue>
+#include <tuple>
 
 #include "hull_points.h"
 
@@ -87,6 +91,7 @@ struct Nodes {
   std::vector<std::vector<Eigen::Vector3d>> verdictHulls;
   std::vector<detail::HullExtremes> extremes;
   std::vector<FrameMoments> moments;
+  std::vector<std::vector<int>> cuboids;  ///< of each node
   MergeGraph graph;
 };
 
@@ -99,6 +104,7 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
   n.extremes.resize(count);
   n.moments.resize(count);
   n.graph.volume.resize(count);
+  for (std::size_t i = 0; i < count; ++i) n.cuboids.push_back(pieces.pieces[i].cuboids);
   std::vector<std::map<int, double>> areas(count);  // per piece: higher neighbour -> area
   // Each piece on its own (any thread), gathered in piece order: the same result on any count.
   tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) {
@@ -125,14 +131,9 @@ Nodes makeNodes(const mapping::Pieces& pieces, double mm) {
 // Fit (and box, sliver) verdicts on unions of input pieces, memoized.
 class Judge {
  public:
-  Judge(const Nodes& nodes, const mapping::Pieces& pieces, const sweep::Decomposition& d,
-        const PlanOptions& options, const Eigen::Vector3d& usable)
-      : mNodes(nodes),
-        mPieces(pieces),
-        mD(d),
-        mOptions(options),
-        mUsable(usable),
-        mRemovability(d) {}
+  Judge(const Nodes& nodes, const sweep::Decomposition& d, const PlanOptions& options,
+        const Eigen::Vector3d& usable)
+      : mNodes(nodes), mD(d), mOptions(options), mUsable(usable), mRemovability(d) {}
 
   struct Verdict {
     bool fits = false, box = false, sliver = false;
@@ -156,11 +157,21 @@ class Judge {
     return out;
   }
 
-  const Verdict& operator()(const std::vector<int>& members) {
+  /// The verdict of the union of @a members. With @a acceptOnly (the merge's test of a cluster,
+  /// which takes a fitting one only if it does not interlock), a union that interlocks is not
+  /// searched for a turned fit: its verdict says fits (not known) and freeDirections 0, and is
+  /// kept apart from the searched ones. The merge retries such a union when it grows, where the
+  /// growth of a region met the same interlocked neighbours again at every step and searched
+  /// each (kitty's bare mesh at 24 cells: 7,051 of 7,992 tests).
+  const Verdict& operator()(const std::vector<int>& members, bool acceptOnly = false) {
     {
       const std::lock_guard<std::mutex> lock(mMutex);
       auto it = mMemo.find(members);
       if (it != mMemo.end()) return it->second;
+      if (acceptOnly) {
+        it = mInterlocked.find(members);
+        if (it != mInterlocked.end()) return it->second;
+      }
     }
     FrameMoments moments;
     double volume = 0;
@@ -187,6 +198,13 @@ class Judge {
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
+      if (acceptOnly && interlocked(members)) {
+        v.fits = true;  // not known: the merge refuses it anyway
+        v.freeDirections = 0;
+        v.box = isLatticeBox(members);
+        const std::lock_guard<std::mutex> lock(mMutex);
+        return mInterlocked.emplace(members, v).first->second;
+      }
       // searchBoxes()'s fit test about the lattice frame's axes, 3 degree steps, settled first by
       // its rotation bound where it can be: on the box and the extents of the members' extreme
       // points (inside the true ones, and the bound is monotone in them), then on those of the
@@ -226,10 +244,15 @@ class Judge {
     return all;
   }
 
+  // Whether a free merge would refuse the union of @a members for interlocking.
+  bool interlocked(const std::vector<int>& members) const {
+    return mOptions.merge == MergeMode::Free && members.size() > 1 &&
+           mRemovability.freeDirections(cuboidsOf(members)) == 0;
+  }
+
   std::vector<int> cuboidsOf(const std::vector<int>& members) const {
     std::vector<int> out;
-    for (int m : members)
-      out.insert(out.end(), mPieces.pieces[m].cuboids.begin(), mPieces.pieces[m].cuboids.end());
+    for (int m : members) out.insert(out.end(), mNodes.cuboids[m].begin(), mNodes.cuboids[m].end());
     return out;
   }
 
@@ -237,7 +260,7 @@ class Judge {
     Eigen::Vector3i lo = Eigen::Vector3i::Constant(INT32_MAX), hi = -lo;
     std::uint64_t cells = 0;
     for (int m : members)
-      for (int c : mPieces.pieces[m].cuboids) {
+      for (int c : mNodes.cuboids[m]) {
         const sweep::Cuboid& q = mD.cuboids[c];
         lo = lo.cwiseMin(q.min);
         hi = hi.cwiseMax(q.max);
@@ -248,12 +271,12 @@ class Judge {
   }
 
   const Nodes& mNodes;
-  const mapping::Pieces& mPieces;
   const sweep::Decomposition& mD;
   const PlanOptions& mOptions;
   Eigen::Vector3d mUsable;
   Removability mRemovability;
-  std::map<std::vector<int>, Verdict> mMemo;  // node references stay valid on insertion
+  std::map<std::vector<int>, Verdict> mMemo;         // node references stay valid on insertion
+  std::map<std::vector<int>, Verdict> mInterlocked;  ///< acceptOnly verdicts not searched
   std::mutex mMutex;
 };
 
@@ -304,6 +327,114 @@ std::vector<std::vector<int>> mergeSlivers(const Nodes& nodes, Judge& judge, Mer
   for (auto& m : members)
     if (!m.empty()) out.push_back(std::move(m));
   return out;
+}
+
+// With free merges, a large graph first becomes fewer, coarser nodes: groups agglomerated (as
+// mergeGreedy()'s agglomeration does: pairs by shared area over the smaller one's volume^(2/3))
+// while the union's box in the model's axes fits a third of the printer along every side and
+// the merge accepts the union (it fits and does not interlock). Not in box mode, where boxes
+// made early block the larger boxes the search would find (kitty-tet's bare mesh at 20 cells:
+// 153 pieces became 232). Each such node lies far
+// inside the printer, so the search loses little by keeping it whole, and it sees a few hundred
+// nodes instead of thousands: every union test reads all of its members' hull points, and a
+// thousand-piece plan spent seconds in them.
+std::vector<std::vector<int>> coarsen(const Nodes& nodes, Judge& judge, MergeMode mode,
+                                      std::vector<std::vector<int>> groups,
+                                      const Eigen::Vector3d& usable, std::size_t above) {
+  const std::size_t n = groups.size();
+  if (n <= above || mode != MergeMode::Free) return groups;
+  std::vector<int> groupOf(nodes.graph.size());
+  std::vector<Eigen::AlignedBox3d> box(n);
+  std::vector<double> volume(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int m : groups[k]) {
+      groupOf[std::size_t(m)] = int(k);
+      volume[k] += nodes.graph.volume[std::size_t(m)];
+      for (const auto& p : nodes.verdictHulls[std::size_t(m)]) box[k].extend(p);
+    }
+  std::vector<std::map<int, double>> shared(n);
+  for (const auto& e : nodes.graph.edges) {
+    const int a = groupOf[std::size_t(e.a)], b = groupOf[std::size_t(e.b)];
+    if (a == b) continue;
+    shared[std::size_t(a)][b] += e.area;
+    shared[std::size_t(b)][a] += e.area;
+  }
+  Eigen::Vector3d limit = usable / 6;
+  std::sort(limit.data(), limit.data() + 3);
+  const auto small = [&](const Eigen::AlignedBox3d& b) {
+    Eigen::Vector3d size = b.sizes();
+    std::sort(size.data(), size.data() + 3);
+    return (size.array() <= limit.array()).all();
+  };
+  std::vector<int> version(n, 0);
+  using Item = std::tuple<double, int, int, int, int>;  // priority, -a, -b, version a, version b
+  std::priority_queue<Item> queue;
+  const auto push = [&](int a, int b) {
+    if (a > b) std::swap(a, b);
+    const double smaller =
+        std::max(std::min(volume[std::size_t(a)], volume[std::size_t(b)]), 1e-300);
+    queue.emplace(shared[std::size_t(a)][b] / std::cbrt(smaller * smaller), -a, -b,
+                  version[std::size_t(a)], version[std::size_t(b)]);
+  };
+  for (std::size_t a = 0; a < n; ++a)
+    for (const auto& [b, area] : shared[a])
+      if (int(a) < b) push(int(a), b);
+  while (!queue.empty()) {
+    const auto [priority, na, nb, va, vb] = queue.top();
+    queue.pop();
+    const std::size_t a = std::size_t(-na), b = std::size_t(-nb);
+    if (groups[a].empty() || groups[b].empty() || version[a] != va || version[b] != vb) continue;
+    const Eigen::AlignedBox3d both = box[a].merged(box[b]);
+    if (!small(both)) continue;
+    std::vector<int> u = unite(groups[a], groups[b]);
+    const auto& v = judge(u);
+    if (!v.fits || v.freeDirections == 0) continue;
+    groups[a] = std::move(u);
+    groups[b].clear();
+    box[a] = both;
+    volume[a] += volume[b];
+    ++version[a];
+    for (const auto& [c, area] : shared[b]) {
+      if (c == int(a)) continue;
+      shared[a][c] += area;
+      shared[std::size_t(c)][int(a)] += area;
+      shared[std::size_t(c)].erase(int(b));
+    }
+    shared[a].erase(int(b));
+    shared[b].clear();
+    for (const auto& [c, area] : shared[a]) push(int(a), c);
+  }
+  std::vector<std::vector<int>> out;
+  for (auto& g : groups)
+    if (!g.empty()) out.push_back(std::move(g));
+  return out;
+}
+
+MergeGraph contract(const MergeGraph& graph, const std::vector<std::vector<int>>& groups);
+
+// The nodes that @a groups of @a fine ones make: their hull candidates those of the members'
+// (the same hulls, fewer points to read), frame sums, cuboids and graph.
+Nodes coarseNodes(const Nodes& fine, const std::vector<std::vector<int>>& groups) {
+  Nodes n;
+  const std::size_t count = groups.size();
+  n.hulls.resize(count);
+  n.verdictHulls.resize(count);
+  n.extremes.resize(count);
+  n.moments.resize(count);
+  n.cuboids.resize(count);
+  tbb::parallel_for(std::size_t(0), count, [&](std::size_t k) {
+    std::vector<Eigen::Vector3d> verdict;
+    for (int m : groups[k]) {
+      const auto i = std::size_t(m);
+      verdict.insert(verdict.end(), fine.verdictHulls[i].begin(), fine.verdictHulls[i].end());
+      n.moments[k] += fine.moments[i];
+      n.cuboids[k].insert(n.cuboids[k].end(), fine.cuboids[i].begin(), fine.cuboids[i].end());
+    }
+    n.verdictHulls[k] = detail::hullCandidates(verdict);
+    n.extremes[k] = detail::hullExtremes(n.verdictHulls[k]);
+  });
+  n.graph = contract(fine.graph, groups);
+  return n;
 }
 
 // The graph of groups.
@@ -376,21 +507,29 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   plan.millimetresPerUnit = millimetresPerUnit(pieces.points, options.scale);
   plan.piecesBefore = pieces.pieces.size();
   const Nodes nodes = makeNodes(pieces, plan.millimetresPerUnit);
-  Judge judge(nodes, pieces, decomposition, options, plan.usable);
+  Judge judge(nodes, decomposition, options, plan.usable);
   const ClusterTest pieceTest = [&](const std::vector<int>& m) {
     const auto& v = judge(m);
     return ClusterVerdict{v.fits, v.fits, v.volume};
   };
   plan.lowerBound = clusterLowerBound(nodes.graph, pieceTest, plan.usable.prod());
 
-  // Slivers first, then the merge over the groups they leave.
-  const std::vector<std::vector<int>> groups = mergeSlivers(nodes, judge, options.merge);
-  const MergeGraph graph = contract(nodes.graph, groups);
+  // Slivers first, then the merge over the groups they leave (of a large graph: over coarser
+  // nodes, judged on their own hull candidates).
+  const std::vector<std::vector<int>> slivered = mergeSlivers(nodes, judge, options.merge);
+  const std::vector<std::vector<int>> groups =
+      coarsen(nodes, judge, options.merge, slivered, plan.usable, options.coarsenAbove);
+  const bool coarse = groups.size() < slivered.size();
+  const Nodes level = coarse ? coarseNodes(nodes, groups) : Nodes{};
+  std::optional<Judge> levelJudge;
+  if (coarse) levelJudge.emplace(level, decomposition, options, plan.usable);
+  const MergeGraph graph = coarse ? level.graph : contract(nodes.graph, groups);
+  plan.searchNodes = graph.size();
   const ClusterTest groupTest = [&](const std::vector<int>& g) {
     std::vector<int> m;
     for (int k : g) m.insert(m.end(), groups[k].begin(), groups[k].end());
     std::sort(m.begin(), m.end());
-    const auto& v = judge(m);
+    const auto& v = coarse ? (*levelJudge)(g, true) : judge(m, true);
     // Free merges must not interlock (interlock.h), box merges must stay lattice boxes.
     const bool accept = (options.merge == MergeMode::Free && v.freeDirections != 0) ||
                         (options.merge == MergeMode::Box && v.box) || g.size() == 1;

@@ -78,6 +78,7 @@ nlohmann::ordered_json planJson(const Plan& plan, bool timings) {
   j["pieces_before"] = plan.piecesBefore;
   j["pieces_after"] = plan.pieces.size();
   j["lower_bound"] = plan.lowerBound;
+  j["search_nodes"] = plan.searchNodes;
   j["merge_proven_optimal"] = plan.exact;
   j["plates"] = plan.plates;
   j["slivers"] = plan.slivers;

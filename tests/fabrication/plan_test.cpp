@@ -149,6 +149,26 @@ TEST(Plan, ExamplesFitTheSmallPrinter) {
   }
 }
 
+// A free merge over coarse nodes (the pieces agglomerated first into parts that fit a sixth of
+// the printer: here a large one) keeps every promise and finds as few pieces as the search over
+// the pieces themselves.
+TEST(Plan, CoarseNodesKeepThePlanSound) {
+  for (const std::string name : {"random:7", "stairs", "u"}) {
+    const Mapped m = exampleMapped(name);
+    fab::PlanOptions o = options300();
+    o.printer = fab::parsePrinter("700x700x700");
+    o.scale.modelSize = 150;
+    const fab::Plan fine = fab::makePlan(m.pieces, m.decomposition, o);
+    o.coarsenAbove = 3;
+    const fab::Plan coarse = fab::makePlan(m.pieces, m.decomposition, o);
+    report(coarse, m, name + " coarse");
+    EXPECT_EQ(fine.searchNodes, m.pieces.pieces.size()) << name;
+    EXPECT_LT(coarse.searchNodes, fine.searchNodes) << name;
+    expectSound(coarse, m, name + " coarse");
+    EXPECT_EQ(coarse.pieces.size(), fine.pieces.size()) << name;
+  }
+}
+
 TEST(Plan, MergeModesOrderTheCounts) {
   const Mapped m = exampleMapped("random:7");
   fab::PlanOptions o = options300();

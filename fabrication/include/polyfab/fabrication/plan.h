@@ -40,6 +40,11 @@ struct PlanOptions {
   SupportOptions support;   ///< overhang angle, bed tolerance
   MergeOptions search;      ///< exact-search limits (capacity is set from the printer)
   BoxSearchOptions boxes;   ///< rotations tried by the fit test
+  /// Free merges of more pieces than this (after the slivers) search over coarser nodes: the
+  /// pieces agglomerated first into parts that fit a third of the printer along every side.
+  /// Each union test reads its members' hull points, so the search's time grows faster than the
+  /// count; with coarse nodes a 3,221-piece plan takes 2 s instead of 28.
+  std::size_t coarsenAbove = 256;
 };
 
 /// @brief The print plan as a user asks for it: the text and numbers the CLI's flags and the
@@ -92,7 +97,8 @@ struct Plan {
   MergeMode merge = MergeMode::Free;
   std::size_t piecesBefore = 0;
   int lowerBound = 0;
-  bool exact = false;  ///< the merge optimum is proven (every component searched exactly)
+  std::size_t searchNodes = 0;  ///< nodes the merge search saw (after slivers, coarsening)
+  bool exact = false;           ///< the merge optimum is proven (every component searched exactly)
   std::vector<PlannedPiece> pieces;
   int plates = 0;
   std::vector<AssemblyStep> assembly;
