@@ -6,6 +6,8 @@
 
 #include <map>
 
+#include "hand_pieces.h"
+
 namespace {
 
 using Eigen::Vector3d;
@@ -27,12 +29,7 @@ void addSkin(PieceMesh& m, const std::array<int, 3>& t) {
   m.triangleSources.push_back(0);
 }
 
-double volume(const Pieces& p, const PieceMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += p.points[t[0]].dot(p.points[t[1]].cross(p.points[t[2]])) / 6;
-  return v;
-}
+double volume(const Pieces& p, const PieceMesh& m) { return polyfab::test::pieceVolume(p, m); }
 
 // Two unit boxes, A = [0, 1] and B = [1, 2] in x, cut apart at x = 1. A has a shallow pyramid dent
 // (apex 0.1 deep) whose base is the square P = [0.25, 0.75]^2 of the plane x = 1, thinner than a

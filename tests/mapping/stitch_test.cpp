@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <polyfab/mapping/checks.h>
 
+#include "hand_pieces.h"
+
 namespace {
 
 using polyfab::mapping::FaceTag;
@@ -67,12 +69,7 @@ Pieces twoBoxes(bool gap) {
   return p;
 }
 
-double volume(const Pieces& p, const PieceMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += p.points[t[0]].dot(p.points[t[1]].cross(p.points[t[2]])) / 6;
-  return v;
-}
+double volume(const Pieces& p, const PieceMesh& m) { return polyfab::test::pieceVolume(p, m); }
 
 TEST(Stitch, ClosesTheMatchingOpenLoopOfTwoPieces) {
   Pieces p = twoBoxes(true);
@@ -137,8 +134,8 @@ Pieces threePieces(bool keepBC) {
           {id(x0, y1, 0), id(x0, y1, 1), id(x1, y1, 1), id(x1, y1, 0)},   // +y
           {id(x0, y0, 0), id(x0, y1, 0), id(x1, y1, 0), id(x1, y0, 0)},   // -z
           {id(x0, y0, 1), id(x1, y0, 1), id(x1, y1, 1), id(x0, y1, 1)}};  // +z
-      const int beside[6] = {pieceOf(x - 1, y), pieceOf(x + 1, y), pieceOf(x, y - 1),
-                             pieceOf(x, y + 1), -1, -1};
+      const int beside[6] = {
+          pieceOf(x - 1, y), pieceOf(x + 1, y), pieceOf(x, y - 1), pieceOf(x, y + 1), -1, -1};
       for (int f = 0; f < 6; ++f) {
         const int other = beside[f];
         if (other == own) continue;
