@@ -10,12 +10,18 @@
 //                       (the issue's <= 1x)
 //   plan/default/<pair> the same with the plan's own defaults: model units as mm, the prusa-mk4
 //                       preset (most shared models then fit whole: the cheap case)
+//   plan/many/<model>-<cells>  a bare mesh at fine voxels (a thousand pieces and more, as tet
+//                       pairs like the paper's angel give), 300 mm on a prusa-mk4: cut_ms (the
+//                       exact cuts), plan_ms, plan_over_cut; seconds per iteration, so not in
+//                       the smoke runs (their filter is /64/)
+#include <polyfab/examples/bare_examples.h>
 #include <polyfab/fabrication/plan.h>
 #include <polyfab/mapping/pieces.h>
 #include <polyfab/polyfab.h>
 
 #include <filesystem>
 #include <memory>
+#include <tuple>
 
 #include "bench_support.h"
 
@@ -129,7 +135,55 @@ void sharedPlan(benchmark::State& state, const SharedPair& pair, bool scaled) {
   state.counters["lower_bound"] = double(r.plan ? r.plan->lowerBound : 0);
 }
 
+// A bare mesh (the shared bunny, or a synthetic one where the name has no '/') cut at @a cells
+// voxels along its longest side and planned: the plan's time against the cuts'.
+void manyPlan(benchmark::State& state, const std::string& model, int cells) {
+  namespace fs = std::filesystem;
+  io::TriMesh mesh;
+  if (model.find('/') != std::string::npos) {
+    const fs::path path = fs::path(POLYFAB_BENCH_DATA) / model;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      state.SkipWithError(("shared model absent: " + path.string()).c_str());
+      return;
+    }
+    mesh = readSurface(path);
+  } else {
+    mesh = examples::makeBareExample(model);
+  }
+  Options options;
+  options.voxel.cells = cells;
+  options.print.emplace();
+  options.print->printer = fabrication::parsePrinter("prusa-mk4");
+  options.print->scale.modelSize = 300;
+  double cutMs = 0, planMs = 0;
+  Result r;
+  for (auto _ : state) {
+    r = decomposeMesh(mesh, options);
+    cutMs += stageMs(r, "cut");
+    planMs += stageMs(r, "plan");
+  }
+  const double n = double(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["cut_ms"] = cutMs / n;
+  state.counters["plan_ms"] = planMs / n;
+  state.counters["plan_over_cut"] = cutMs > 0 ? planMs / cutMs : 0;
+  state.counters["pieces"] = double(r.plan ? r.plan->piecesBefore : 0);
+  state.counters["pieces_after"] = double(r.plan ? r.plan->pieces.size() : 0);
+  state.counters["search_nodes"] = double(r.plan ? r.plan->searchNodes : 0);
+}
+
 void registerPlan() {
+  const std::vector<std::tuple<std::string, std::string, int>> many = {
+      {"bunny", "cherchi2016/bunny/model_out.mesh", 20},
+      {"bunny", "cherchi2016/bunny/model_out.mesh", 24},
+      {"blob", "blob", 16}};
+  for (const auto& [name, model, cells] : many)
+    benchmark::RegisterBenchmark(
+        ("plan/many/" + name + "-" + std::to_string(cells)).c_str(),
+        [model = model, cells = cells](benchmark::State& state) { manyPlan(state, model, cells); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(1);
   for (const bool scaled : {true, false})
     for (const SharedPair& pair : sharedPairs())
       benchmark::RegisterBenchmark(
