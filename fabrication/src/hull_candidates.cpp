@@ -345,17 +345,23 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
                           const Eigen::Matrix3d& frame, int keys) {
   const PartsInFrame in(parts, extremes, frame);
   FrameExtents e = in.seeds;  // seeded, so that most runs fall inside
+  // A box (of a part, or of a run of its points) that maps strictly inside every extent cannot
+  // move them.
+  const auto inside = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    for (int j = 0; j < keys; ++j) {
+      const auto [low, high] = in.bounds(j, lo, hi);
+      if (!(low > e.lo[j] && high < e.hi[j])) return false;
+    }
+    return true;
+  };
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const HullExtremes& x = *extremes[k];
     const std::vector<Eigen::Vector3d>& points = *parts[k];
+    if (x.size == 0 || inside(Eigen::Vector3d(x.lowest[0], x.lowest[1], x.lowest[2]),
+                              Eigen::Vector3d(x.highest[0], x.highest[1], x.highest[2])))
+      continue;  // most members of a large union
     for (std::size_t c = 0; c < x.chunkLo.size(); ++c) {
-      // A run whose box maps strictly inside every extent cannot move them.
-      bool inside = true;
-      for (int j = 0; j < keys && inside; ++j) {
-        const auto [low, high] = in.bounds(j, x.chunkLo[c], x.chunkHi[c]);
-        inside = low > e.lo[j] && high < e.hi[j];
-      }
-      if (inside) continue;
+      if (inside(x.chunkLo[c], x.chunkHi[c])) continue;
       const std::size_t end = std::min(points.size(), (c + 1) * HullExtremes::kChunk);
       for (std::size_t i = c * HullExtremes::kChunk; i < end; ++i) {
         const Eigen::Vector3d q = frame.transpose() * points[i];
