@@ -102,6 +102,26 @@ double stageMs(const Result& r, const std::string& stage) {
   return 0;
 }
 
+// Runs @a run (the facade) for every iteration, and sets the counters <stage>_ms and plan_ms
+// (the stages' own times, averaged), plan_over_<stage>, pieces and pieces_after (of the last).
+template <typename Run>
+Result timePlan(benchmark::State& state, const std::string& stage, Run&& run) {
+  double stageTotal = 0, planMs = 0;
+  Result r;
+  for (auto _ : state) {
+    r = run();
+    stageTotal += stageMs(r, stage);
+    planMs += stageMs(r, "plan");
+  }
+  const double n = double(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters[stage + "_ms"] = stageTotal / n;
+  state.counters["plan_ms"] = planMs / n;
+  state.counters["plan_over_" + stage] = stageTotal > 0 ? planMs / stageTotal : 0;
+  state.counters["pieces"] = double(r.plan ? r.plan->piecesBefore : 0);
+  state.counters["pieces_after"] = double(r.plan ? r.plan->pieces.size() : 0);
+  return r;
+}
+
 // The facade on one shared pair, read once; mapping and plan times from the same runs.
 // @a scaled: the model scaled to 300 mm on a 180 mm printer (pieces must be merged and split
 // for real); else the literal defaults, model units as mm and a preset printer.
@@ -119,19 +139,7 @@ void sharedPlan(benchmark::State& state, const SharedPair& pair, bool scaled) {
   options.print.emplace();
   options.print->printer = fabrication::parsePrinter(scaled ? "180x180x180" : "prusa-mk4");
   if (scaled) options.print->scale.modelSize = 300;
-  double mappingMs = 0, planMs = 0;
-  Result r;
-  for (auto _ : state) {
-    r = decompose(input, options);
-    mappingMs += stageMs(r, "mapping");
-    planMs += stageMs(r, "plan");
-  }
-  const double n = double(std::max<benchmark::IterationCount>(state.iterations(), 1));
-  state.counters["mapping_ms"] = mappingMs / n;
-  state.counters["plan_ms"] = planMs / n;
-  state.counters["plan_over_mapping"] = mappingMs > 0 ? planMs / mappingMs : 0;
-  state.counters["pieces"] = double(r.plan ? r.plan->piecesBefore : 0);
-  state.counters["pieces_after"] = double(r.plan ? r.plan->pieces.size() : 0);
+  const Result r = timePlan(state, "mapping", [&] { return decompose(input, options); });
   state.counters["lower_bound"] = double(r.plan ? r.plan->lowerBound : 0);
 }
 
@@ -156,19 +164,7 @@ void manyPlan(benchmark::State& state, const std::string& model, int cells) {
   options.print.emplace();
   options.print->printer = fabrication::parsePrinter("prusa-mk4");
   options.print->scale.modelSize = 300;
-  double cutMs = 0, planMs = 0;
-  Result r;
-  for (auto _ : state) {
-    r = decomposeMesh(mesh, options);
-    cutMs += stageMs(r, "cut");
-    planMs += stageMs(r, "plan");
-  }
-  const double n = double(std::max<benchmark::IterationCount>(state.iterations(), 1));
-  state.counters["cut_ms"] = cutMs / n;
-  state.counters["plan_ms"] = planMs / n;
-  state.counters["plan_over_cut"] = cutMs > 0 ? planMs / cutMs : 0;
-  state.counters["pieces"] = double(r.plan ? r.plan->piecesBefore : 0);
-  state.counters["pieces_after"] = double(r.plan ? r.plan->pieces.size() : 0);
+  const Result r = timePlan(state, "cut", [&] { return decomposeMesh(mesh, options); });
   state.counters["search_nodes"] = double(r.plan ? r.plan->searchNodes : 0);
 }
 
