@@ -331,13 +331,12 @@ std::vector<std::vector<int>> mergeSlivers(const Nodes& nodes, Judge& judge, Mer
 
 // With free merges, a large graph first becomes fewer, coarser nodes: groups agglomerated (as
 // mergeGreedy()'s agglomeration does: pairs by shared area over the smaller one's volume^(2/3))
-// while the union's box in the model's axes fits a third of the printer along every side and
-// the merge accepts the union (it fits and does not interlock). Not in box mode, where boxes
-// made early block the larger boxes the search would find (kitty-tet's bare mesh at 20 cells:
-// 153 pieces became 232). Each such node lies far
-// inside the printer, so the search loses little by keeping it whole, and it sees a few hundred
-// nodes instead of thousands: every union test reads all of its members' hull points, and a
-// thousand-piece plan spent seconds in them.
+// while the union's box in the model's axes fits a sixth of the printer along every side and the
+// merge accepts the union (it fits and does not interlock). Each such node lies far inside the
+// printer, so the search loses little by keeping it whole, and it sees fewer nodes: every union
+// test reads all of its members' hull points. A third of the printer was faster still but cost
+// pieces (a blob at 16 cells: 8 became 12). Not in box mode, where boxes made early block the
+// larger boxes the search would find (kitty-tet's bare mesh at 20 cells: 153 became 232).
 std::vector<std::vector<int>> coarsen(const Nodes& nodes, Judge& judge, MergeMode mode,
                                       std::vector<std::vector<int>> groups,
                                       const Eigen::Vector3d& usable, std::size_t above) {
