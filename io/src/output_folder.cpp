@@ -78,7 +78,7 @@ std::vector<std::string> OutputFolder::commit(
     if (!ec) continue;
     const std::string why = ec.message();
     for (std::size_t j = 0; j < i; ++j) fs::rename(aside / retired[j], mTarget / retired[j], ec);
-    fs::remove_all(aside, ec);
+    fs::remove(aside, ec);  // only if every entry went back: never lose the earlier run's files
     throw IoError("cannot replace " + (mTarget / retired[i]).string() + ": " + why +
                   " (close what holds it, or choose another output folder)");
   }
