@@ -75,7 +75,8 @@ std::vector<int> unite(const std::vector<int>& a, const std::vector<int>& b) {
   return u;
 }
 
-// Greedy agglomeration: clusters start as the nodes; pairs in a queue by priority.
+}  // namespace
+
 std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest& test) {
   const int n = int(g.size());
   std::vector<std::vector<int>> members(n);
@@ -121,6 +122,8 @@ std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest
   }
   return members;
 }
+
+namespace {
 
 // Try to move every node of cluster @a c into adjacent other clusters; commit only if c empties.
 bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<int>& of,

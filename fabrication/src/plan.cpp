@@ -329,87 +329,51 @@ std::vector<std::vector<int>> mergeSlivers(const Nodes& nodes, Judge& judge, Mer
   return out;
 }
 
-// With free merges, a large graph first becomes fewer, coarser nodes: groups agglomerated (as
-// mergeGreedy()'s agglomeration does: pairs by shared area over the smaller one's volume^(2/3))
-// while the union's box in the model's axes fits a sixth of the printer along every side and the
+MergeGraph contract(const MergeGraph& graph, const std::vector<std::vector<int>>& groups);
+
+// With free merges, a large graph first becomes fewer, coarser nodes: groups agglomerated
+// (agglomerate(), merge.h: pairs by shared area over the smaller one's volume^(2/3)) while the
+// union's box in the model's axes fits a sixth of the printer along every side and the
 // merge accepts the union (it fits and does not interlock). Each such node lies far inside the
 // printer, so the search loses little by keeping it whole, and it sees fewer nodes: every union
 // test reads all of its members' hull points. A third of the printer was faster still but cost
 // pieces (a blob at 16 cells: 8 became 12). Not in box mode, where boxes made early block the
 // larger boxes the search would find (kitty-tet's bare mesh at 20 cells: 153 became 232).
 std::vector<std::vector<int>> coarsen(const Nodes& nodes, Judge& judge, MergeMode mode,
-                                      std::vector<std::vector<int>> groups,
+                                      const std::vector<std::vector<int>>& groups,
                                       const Eigen::Vector3d& usable, std::size_t above) {
-  const std::size_t n = groups.size();
-  if (n <= above || mode != MergeMode::Free) return groups;
-  std::vector<int> groupOf(nodes.graph.size());
-  std::vector<Eigen::AlignedBox3d> box(n);
-  std::vector<double> volume(n, 0);
-  for (std::size_t k = 0; k < n; ++k)
-    for (int m : groups[k]) {
-      groupOf[std::size_t(m)] = int(k);
-      volume[k] += nodes.graph.volume[std::size_t(m)];
+  if (groups.size() <= above || mode != MergeMode::Free) return groups;
+  std::vector<Eigen::AlignedBox3d> box(groups.size());
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    for (int m : groups[k])
       for (const auto& p : nodes.verdictHulls[std::size_t(m)]) box[k].extend(p);
-    }
-  std::vector<std::map<int, double>> shared(n);
-  for (const auto& e : nodes.graph.edges) {
-    const int a = groupOf[std::size_t(e.a)], b = groupOf[std::size_t(e.b)];
-    if (a == b) continue;
-    shared[std::size_t(a)][b] += e.area;
-    shared[std::size_t(b)][a] += e.area;
-  }
   Eigen::Vector3d limit = usable / 6;
   std::sort(limit.data(), limit.data() + 3);
-  const auto small = [&](const Eigen::AlignedBox3d& b) {
-    Eigen::Vector3d size = b.sizes();
-    std::sort(size.data(), size.data() + 3);
-    return (size.array() <= limit.array()).all();
-  };
-  std::vector<int> version(n, 0);
-  using Item = std::tuple<double, int, int, int, int>;  // priority, -a, -b, version a, version b
-  std::priority_queue<Item> queue;
-  const auto push = [&](int a, int b) {
-    if (a > b) std::swap(a, b);
-    const double smaller =
-        std::max(std::min(volume[std::size_t(a)], volume[std::size_t(b)]), 1e-300);
-    queue.emplace(shared[std::size_t(a)][b] / std::cbrt(smaller * smaller), -a, -b,
-                  version[std::size_t(a)], version[std::size_t(b)]);
-  };
-  for (std::size_t a = 0; a < n; ++a)
-    for (const auto& [b, area] : shared[a])
-      if (int(a) < b) push(int(a), b);
-  while (!queue.empty()) {
-    const auto [priority, na, nb, va, vb] = queue.top();
-    queue.pop();
-    const std::size_t a = std::size_t(-na), b = std::size_t(-nb);
-    if (groups[a].empty() || groups[b].empty() || version[a] != va || version[b] != vb) continue;
-    const Eigen::AlignedBox3d both = box[a].merged(box[b]);
-    if (!small(both)) continue;
-    std::vector<int> u = unite(groups[a], groups[b]);
-    const auto& v = judge(u);
-    if (!v.fits || v.freeDirections == 0) continue;
-    groups[a] = std::move(u);
-    groups[b].clear();
-    box[a] = both;
-    volume[a] += volume[b];
-    ++version[a];
-    for (const auto& [c, area] : shared[b]) {
-      if (c == int(a)) continue;
-      shared[a][c] += area;
-      shared[std::size_t(c)][int(a)] += area;
-      shared[std::size_t(c)].erase(int(b));
+  const ClusterTest test = [&](const std::vector<int>& g) {
+    Eigen::AlignedBox3d both;
+    std::vector<int> m;
+    for (int k : g) {
+      both.extend(box[std::size_t(k)]);
+      m.insert(m.end(), groups[std::size_t(k)].begin(), groups[std::size_t(k)].end());
     }
-    shared[a].erase(int(b));
-    shared[b].clear();
-    for (const auto& [c, area] : shared[a]) push(int(a), c);
-  }
+    Eigen::Vector3d size = both.sizes();
+    std::sort(size.data(), size.data() + 3);
+    if (!(size.array() <= limit.array()).all()) return ClusterVerdict{false, false, 0};
+    std::sort(m.begin(), m.end());
+    const auto& v = judge(m);
+    return ClusterVerdict{v.fits, v.fits && v.freeDirections != 0, v.volume};
+  };
   std::vector<std::vector<int>> out;
-  for (auto& g : groups)
-    if (!g.empty()) out.push_back(std::move(g));
+  for (const auto& cluster : agglomerate(contract(nodes.graph, groups), test)) {
+    if (cluster.empty()) continue;
+    std::vector<int> m;
+    for (int k : cluster)
+      m.insert(m.end(), groups[std::size_t(k)].begin(), groups[std::size_t(k)].end());
+    std::sort(m.begin(), m.end());
+    out.push_back(std::move(m));
+  }
   return out;
 }
-
-MergeGraph contract(const MergeGraph& graph, const std::vector<std::vector<int>>& groups);
 
 // The nodes that @a groups of @a fine ones make: their hull candidates those of the members'
 // (the same hulls, fewer points to read), frame sums, cuboids and graph.
@@ -524,11 +488,16 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
   if (coarse) levelJudge.emplace(level, decomposition, options, plan.usable);
   const MergeGraph graph = coarse ? level.graph : contract(nodes.graph, groups);
   plan.searchNodes = graph.size();
-  const ClusterTest groupTest = [&](const std::vector<int>& g) {
+  // The merge's test: on the coarse nodes themselves, or on the members of the groups.
+  const auto groupVerdict = [&](const std::vector<int>& g) -> const Judge::Verdict& {
+    if (coarse) return (*levelJudge)(g, true);
     std::vector<int> m;
     for (int k : g) m.insert(m.end(), groups[k].begin(), groups[k].end());
     std::sort(m.begin(), m.end());
-    const auto& v = coarse ? (*levelJudge)(g, true) : judge(m, true);
+    return judge(m, true);
+  };
+  const ClusterTest groupTest = [&](const std::vector<int>& g) {
+    const auto& v = groupVerdict(g);
     // Free merges must not interlock (interlock.h), box merges must stay lattice boxes.
     const bool accept = (options.merge == MergeMode::Free && v.freeDirections != 0) ||
                         (options.merge == MergeMode::Box && v.box) || g.size() == 1;

@@ -59,6 +59,13 @@ struct MergeOptions {
 Partition makePartition(const MergeGraph& graph, const ClusterTest& test,
                         std::vector<std::vector<int>> clusters);
 
+/// @brief Greedy agglomeration: clusters start as the nodes; adjacent pairs are merged in order
+///        of shared area over the smaller one's volume^(2/3), each union merged if the test
+///        accepts it (tested when popped; a cluster's pairs are queued again when it grows).
+/// @return per node index, the members of the cluster kept there (empty where it was merged
+///         into another), each sorted
+std::vector<std::vector<int>> agglomerate(const MergeGraph& graph, const ClusterTest& test);
+
 /// @brief Four starts, run concurrently: greedy agglomeration (pairs by shared area over the
 ///        smaller part's volume^(2/3), tested when popped) and region growing from the largest
 ///        node, from a peripheral node and from the leaves (fewest neighbours first); each then
