@@ -92,10 +92,9 @@ class SurfaceInterfaces {
   // of a notch thinner than a cell (rockerArm: an unaligned sliver and a wall on the plane), or
   // the two walls of a thin gap that snapping closed. The cells do not see it, but the pieces
   // meet skin there, not each other: an interface over it would cover the wall twice.
-  struct GapSheet {
-    int piece = -1, side = 0;  ///< the piece and its outward side along the plane's axis
-    Eigen::Vector2d corners[3];
-  };
+  using GapSheet = std::array<Eigen::Vector2d, 3>;  ///< a wall triangle in the plane's coordinates
+  /// Per plane, per (piece, outward side along the plane's axis), its walls.
+  using GapSheets = std::map<std::pair<int, int>, std::vector<GapSheet>>;
   void findGapSheets() {
     const auto& L = mPieces.exactLatticePoints;
     for (std::size_t p = 0; p < mPieces.pieces.size(); ++p) {
@@ -119,25 +118,22 @@ class SurfaceInterfaces {
           if (below < 0 || above < 0 || below == above) continue;
           if (int(p) != (side > 0 ? below : above)) continue;  // facing the other piece
           GapSheet g;
-          g.piece = int(p), g.side = side;
-          for (int k = 0; k < 3; ++k) g.corners[k] = Eigen::Vector2d(L[t[k]][u], L[t[k]][v]);
-          mGapSheets[{a, j}].push_back(g);
+          for (int k = 0; k < 3; ++k) g[k] = Eigen::Vector2d(L[t[k]][u], L[t[k]][v]);
+          mGapSheets[{a, j}][{int(p), side}].push_back(g);
         }
       }
     }
   }
   // Whether @a c (in the plane's coordinates) lies on a gap sheet of @a piece facing @a side.
-  bool onGapSheet(const std::vector<GapSheet>& sheets, int piece, int side,
-                  const Eigen::Vector2d& c) const {
+  static bool onGapSheet(const GapSheets& sheets, int piece, int side, const Eigen::Vector2d& c) {
     const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
                           const Eigen::Vector2d& b) {
       return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
     };
-    for (const GapSheet& g : sheets) {
-      if (g.piece != piece || g.side != side) continue;
-      const double d0 = cross(g.corners[0], g.corners[1], c),
-                   d1 = cross(g.corners[1], g.corners[2], c),
-                   d2 = cross(g.corners[2], g.corners[0], c);
+    const auto walls = sheets.find({piece, side});
+    if (walls == sheets.end()) return false;
+    for (const GapSheet& g : walls->second) {
+      const double d0 = cross(g[0], g[1], c), d1 = cross(g[1], g[2], c), d2 = cross(g[2], g[0], c);
       // On an edge counts: a triangle of the plane's triangulation lies inside the sheets'
       // outline or outside it, so its centroid may meet only an edge between two sheets.
       if ((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0)) return true;
@@ -405,7 +401,7 @@ class SurfaceInterfaces {
   double mDefaultSpacing = 1;
   std::set<std::array<int, 2>> mLineSegments;  ///< segments on cut lines (shared by two planes)
   std::map<std::array<int, 4>, std::set<int>> mPatches;
-  std::map<PlaneKey, std::vector<GapSheet>> mGapSheets;  ///< see findGapSheets()
+  std::map<PlaneKey, GapSheets> mGapSheets;  ///< see findGapSheets()
 };
 
 }  // namespace
