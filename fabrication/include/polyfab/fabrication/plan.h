@@ -41,9 +41,9 @@ struct PlanOptions {
   MergeOptions search;      ///< exact-search limits (capacity is set from the printer)
   BoxSearchOptions boxes;   ///< rotations tried by the fit test
   /// Free merges of more pieces than this (after the slivers) search over coarser nodes: the
-  /// pieces agglomerated first into parts that fit a third of the printer along every side.
+  /// pieces agglomerated first into parts that fit a sixth of the printer along every side.
   /// Each union test reads its members' hull points, so the search's time grows faster than the
-  /// count; with coarse nodes a 3,221-piece plan takes 2 s instead of 28.
+  /// count (a bare mesh of 3,221 pieces: 11 s of plan with coarse nodes, 19 s without).
   std::size_t coarsenAbove = 256;
 };
 
