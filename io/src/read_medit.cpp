@@ -44,9 +44,8 @@ std::vector<std::array<int, K>> readMeditElements(Scanner& s, std::size_t vertex
 }
 
 template <std::size_t K>
-void appendFaces(const std::vector<std::array<int, K>>& elements,
-                 std::vector<std::vector<int>>& faces) {
-  for (const auto& e : elements) faces.emplace_back(e.begin(), e.end());
+void appendFaces(const std::vector<std::array<int, K>>& elements, FaceList& faces) {
+  for (const auto& e : elements) faces.push_back(e);
 }
 
 Mesh readMeditScanner(Scanner& s) {

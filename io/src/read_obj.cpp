@@ -103,6 +103,9 @@ bool merge(std::vector<ObjChunk>& chunks, Scanner& s, Mesh& mesh) {
     faceStart[i + 1] = faceStart[i] + chunks[i].faceEnds.size();
   }
   const std::size_t total = pointStart.back();
+  std::vector<std::size_t> cornerStart(chunks.size() + 1, 0);
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+    cornerStart[i + 1] = cornerStart[i] + chunks[i].corners.size();
   for (const auto& [face, line] : chunks[0].forwardFaces) {
     const ObjChunk& c = chunks[0];
     for (std::size_t k = face ? c.faceEnds[face - 1] : 0; k < c.faceEnds[face]; ++k)
@@ -113,24 +116,22 @@ bool merge(std::vector<ObjChunk>& chunks, Scanner& s, Mesh& mesh) {
                "fix the face or add the missing vertices");
   }
   mesh.points.resize(total);
-  mesh.faces.resize(faceStart.back());
+  std::vector<int> corners(cornerStart.back());
+  std::vector<std::size_t> ends(faceStart.back());
   std::atomic<bool> ok{true};
   tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t i) {
     ObjChunk& c = chunks[i];
     for (std::size_t k : c.relative) c.corners[k] += static_cast<int>(pointStart[i]);
     std::copy(c.points.begin(), c.points.end(),
               mesh.points.begin() + std::ptrdiff_t(pointStart[i]));
-    std::size_t k = 0;
-    for (std::size_t f = 0; f < c.faceEnds.size(); ++f) {
-      std::vector<int>& face = mesh.faces[faceStart[i] + f];
-      face.assign(c.corners.begin() + std::ptrdiff_t(k),
-                  c.corners.begin() + std::ptrdiff_t(c.faceEnds[f]));
-      for (int v : face)
-        if (v < 0 || static_cast<std::size_t>(v) >= total) ok = false;
-      k = c.faceEnds[f];
-    }
+    for (int v : c.corners)
+      if (v < 0 || static_cast<std::size_t>(v) >= total) ok = false;
+    std::copy(c.corners.begin(), c.corners.end(), corners.begin() + std::ptrdiff_t(cornerStart[i]));
+    for (std::size_t f = 0; f < c.faceEnds.size(); ++f)
+      ends[faceStart[i] + f] = cornerStart[i] + c.faceEnds[f];
     c = ObjChunk();
   });
+  mesh.faces = FaceList(std::move(corners), std::move(ends));
   return ok;
 }
 

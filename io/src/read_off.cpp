@@ -26,13 +26,14 @@ Mesh readOffScanner(Scanner& s) {
     s.skipLine();  // colours, normals or texture coordinates of the vertex
   }
   mesh.faces.reserve(s.capacity(faceCount, 8));
+  std::vector<int> face;
   for (std::size_t i = 0; i < faceCount; ++i) {
     const std::size_t size = s.readCount("face vertices");
     checkFaceSize(s, size);
-    std::vector<int> face;
+    face.clear();
     face.reserve(s.capacity(size, 2));
     for (std::size_t j = 0; j < size; ++j) face.push_back(s.readIndex(0, vertexCount));
-    mesh.faces.push_back(std::move(face));
+    mesh.faces.push_back(face);
     s.skipLine();  // an optional face colour
   }
   return mesh;

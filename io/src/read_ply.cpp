@@ -176,9 +176,15 @@ void readPlyBody(Reader& reader, const std::vector<PlyElement>& elements, std::s
   for (const PlyElement& element : elements) {
     const bool isVertex = element.name == "vertex";
     if (isVertex) mesh.points.reserve(static_cast<std::size_t>(element.count));
+    bool faceElement = false;
+    for (const PlyProperty& property : element.properties)
+      faceElement = faceElement || property.role == PlyRole::Indices;
+    if (faceElement)
+      mesh.faces.reserve(mesh.faces.size() + static_cast<std::size_t>(element.count));
+    std::vector<int> face;
     for (long long i = 0; i < element.count; ++i) {
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      std::vector<int> face;
+      face.clear();
       bool hasFace = false;
       for (const PlyProperty& property : element.properties) {
         if (property.isList) {
@@ -201,7 +207,7 @@ void readPlyBody(Reader& reader, const std::vector<PlyElement>& elements, std::s
       if (isVertex) mesh.points.push_back(p);
       if (hasFace) {
         reader.checkFaceSize(face.size());
-        mesh.faces.push_back(std::move(face));
+        mesh.faces.push_back(face.begin(), face.end());
       }
     }
   }

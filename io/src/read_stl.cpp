@@ -1,6 +1,6 @@
 // STL, binary or ASCII: a triangle soup, welded into a mesh by identical coordinates.
-#include <tbb/parallel_for.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -94,13 +94,13 @@ Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::ui
   Welder welder(count);
   mesh.faces.reserve(count);
   for (std::uint64_t t = 0; t < count; ++t) {
-    std::vector<int> face(3);
+    std::array<int, 3> face;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d p = corner(data, t, k);
       if (!p.allFinite()) nonFinite(file, t, std::uint64_t(k));
       face[std::size_t(k)] = welder.add(p, mesh);
     }
-    mesh.faces.push_back(std::move(face));
+    mesh.faces.push_back(face);
   }
   return mesh;
 }
@@ -150,14 +150,14 @@ Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t
       global[b].push_back(welder.add(p, mesh));
     blocks[b].vertices.points = {};
   }
-  mesh.faces.resize(count);
+  mesh.faces.assignUniform(count, 3);
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     const std::vector<int>& corners = blocks[b].corners;
     const std::vector<int>& to = global[b];
-    for (std::size_t i = 0; i + 2 < corners.size(); i += 3)
-      mesh.faces[b * kBlock + i / 3] = {to[std::size_t(corners[i])],
-                                        to[std::size_t(corners[i + 1])],
-                                        to[std::size_t(corners[i + 2])]};
+    for (std::size_t i = 0; i + 2 < corners.size(); i += 3) {
+      const FaceList::Face face = mesh.faces[b * kBlock + i / 3];
+      for (std::size_t k = 0; k < 3; ++k) face[k] = to[std::size_t(corners[i + k])];
+    }
   });
   return mesh;
 }
@@ -209,14 +209,14 @@ Mesh readAscii(std::string_view data, const std::string& file) {
       s.readPoint();
       expectWord(s, "outer");
       expectWord(s, "loop");
-      std::vector<int> face(3);
+      std::array<int, 3> face;
       for (int& v : face) {
         expectWord(s, "vertex");
         v = welder.add(s.readPoint(), mesh);
       }
       expectWord(s, "endloop");
       expectWord(s, "endfacet");
-      mesh.faces.push_back(std::move(face));
+      mesh.faces.push_back(face);
     } else {
       s.fail(s.tokenLine(), "unexpected '" + std::string(key.substr(0, 40)) + "' in an STL solid",
              "a solid holds facets and ends with endsolid");

@@ -97,7 +97,7 @@ void addVtkCell(const Scanner& s, const VtkCells& cells, std::size_t i, long lon
   } else if (type == 8) {  // pixel: lexicographic corner order
     mesh.faces.push_back({v[0], v[1], v[3], v[2]});
   } else {
-    mesh.faces.emplace_back(v, v + size);
+    mesh.faces.push_back(v, v + size);
   }
 }
 

@@ -180,9 +180,9 @@ void checkPoints(const fs::path& path, const std::vector<Eigen::Vector3d>& point
                        "only finite coordinates can be written");
 }
 
-template <class Element>
-void checkElements(const fs::path& path, const std::vector<Element>& elements,
-                   std::size_t pointCount, const char* what) {
+template <class Elements>
+void checkElements(const fs::path& path, const Elements& elements, std::size_t pointCount,
+                   const char* what) {
   for (std::size_t i = 0; i < elements.size(); ++i)
     for (int index : elements[i])
       if (index < 0 || static_cast<std::size_t>(index) >= pointCount)
@@ -441,7 +441,7 @@ void writeSurface(const fs::path& path, const std::vector<Eigen::Vector3d>& poin
 }  // namespace
 
 void writeMesh(const fs::path& path, const std::vector<Eigen::Vector3d>& points,
-               const std::vector<std::vector<int>>& faces, const WriteOptions& options) {
+               const FaceList& faces, const WriteOptions& options) {
   writeSurface(path, points, faces, options);
 }
 

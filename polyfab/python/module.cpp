@@ -98,7 +98,8 @@ const Keyword kKeywords[] = {
     {"model_size", [](Keywords& k, py::handle v) { k.print.modelSize = py::cast<double>(v); }},
     {"clearance", [](Keywords& k, py::handle v) { k.print.clearance = py::cast<double>(v); }},
     {"merge", [](Keywords& k, py::handle v) { k.print.merge = py::cast<std::string>(v); }},
-    {"min_thickness", [](Keywords& k, py::handle v) { k.print.minThickness = py::cast<double>(v); }},
+    {"min_thickness",
+     [](Keywords& k, py::handle v) { k.print.minThickness = py::cast<double>(v); }},
     {"overhang", [](Keywords& k, py::handle v) { k.print.overhang = py::cast<double>(v); }},
 };
 
@@ -115,7 +116,9 @@ Keywords keywords(const py::kwargs& kwargs) {
     }
     std::string known;
     for (const Keyword& w : kKeywords)
-      known += std::string(known.empty() ? "" : &w == std::end(kKeywords) - 1 ? " or " : ", ") +
+      known += std::string(known.empty()                   ? ""
+                           : &w == std::end(kKeywords) - 1 ? " or "
+                                                           : ", ") +
                w.name;
     throw InputError("", 0, "unknown keyword '" + name + "'", "use " + known);
   }
@@ -155,12 +158,13 @@ std::vector<Eigen::Vector3d> points(const py::array_t<double, py::array::forceca
 }
 
 /// Rows of an integer array of shape (m, k) as faces of k vertices.
-std::vector<std::vector<int>> rowsOf(const py::array_t<long long, py::array::forcecast>& a, int k,
-                                     const char* name) {
+io::FaceList rowsOf(const py::array_t<long long, py::array::forcecast>& a, int k,
+                    const char* name) {
   if (a.ndim() != 2 || a.shape(1) != k)
     throw InputError("", 0, std::string(name) + " must have shape (m, " + std::to_string(k) + ")");
   auto view = a.unchecked<2>();
-  std::vector<std::vector<int>> out(std::size_t(a.shape(0)), std::vector<int>(std::size_t(k)));
+  io::FaceList out;
+  out.assignUniform(std::size_t(a.shape(0)), std::size_t(k));
   for (py::ssize_t i = 0; i < a.shape(0); ++i)
     for (int c = 0; c < k; ++c) {
       const long long v = view(i, c);

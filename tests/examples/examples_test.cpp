@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
-#include <polyfab/io/error.h>
 #include <polyfab/examples/examples.h>
+#include <polyfab/io/error.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -30,7 +30,7 @@ std::vector<std::string> someNames() {
 
 std::vector<Triangle> triangles(const Mesh& mesh) {
   std::vector<Triangle> result;
-  for (const std::vector<int>& f : mesh.faces) {
+  for (const auto f : mesh.faces) {
     EXPECT_EQ(f.size(), 3u);
     result.push_back({f[0], f[1], f[2]});
   }

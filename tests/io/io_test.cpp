@@ -906,4 +906,49 @@ TEST(OutputFolder, CommitReplacesFoldersAndDropsStaleEntries) {
   EXPECT_EQ(readText(target / "report.json"), "newer");
 }
 
+// The flat face list behaves as the vector of faces it replaces: the same faces from every
+// way of building it, each face a view of its corners in order.
+TEST(FaceList, HoldsFacesOfAnySizeInOrder) {
+  const Faces vectors{{0, 1, 2}, {2, 3, 4, 5}, {5, 6, 7, 8, 9}};
+  FaceList list;
+  for (const auto& f : vectors) list.push_back(f);
+  EXPECT_EQ(list.size(), 3u);
+  EXPECT_EQ(list, FaceList(vectors));
+  EXPECT_EQ(list, (FaceList{{0, 1, 2}, {2, 3, 4, 5}, {5, 6, 7, 8, 9}}));
+  EXPECT_EQ(list, FaceList({0, 1, 2, 2, 3, 4, 5, 5, 6, 7, 8, 9}, {3, 7, 12}));
+  EXPECT_EQ(list.vectors(), vectors);
+  std::size_t i = 0;
+  for (const auto face : list) {
+    EXPECT_TRUE(face == vectors[i]);
+    EXPECT_EQ(face.size(), vectors[i].size());
+    EXPECT_EQ(face.front(), vectors[i].front());
+    EXPECT_EQ(face.back(), vectors[i].back());
+    ++i;
+  }
+  EXPECT_EQ(i, 3u);
+  EXPECT_EQ(list.end() - list.begin(), 3);
+  EXPECT_EQ(list.corners().size(), 12u);
+  EXPECT_EQ(list.ends(), (std::vector<std::size_t>{3, 7, 12}));
+
+  list[1][0] = 42;  // a face is a view: writes go to the list
+  EXPECT_EQ(list[1].vector(), (std::vector<int>{42, 3, 4, 5}));
+  EXPECT_TRUE(list[0] == vectors[0] && list[2] == vectors[2]);
+
+  FaceList shifted{{7, 8, 9}};
+  shifted.append(FaceList(vectors), 10);
+  EXPECT_EQ(shifted, (FaceList{{7, 8, 9}, {10, 11, 12}, {12, 13, 14, 15}, {15, 16, 17, 18, 19}}));
+
+  FaceList uniform;
+  uniform.assignUniform(2, 4);
+  EXPECT_EQ(uniform, (FaceList{{0, 0, 0, 0}, {0, 0, 0, 0}}));
+  uniform.clear();
+  EXPECT_TRUE(uniform.empty());
+  EXPECT_EQ(uniform, FaceList());
+  EXPECT_NE(list, FaceList(vectors));  // the edit above is seen by equality
+
+  EXPECT_THROW(FaceList({0, 1, 2}, {2}), std::invalid_argument);           // corners left over
+  EXPECT_THROW(FaceList({0, 1, 2, 3}, {3, 2, 4}), std::invalid_argument);  // decreasing ends
+  EXPECT_NO_THROW(FaceList({}, {}));
+}
+
 }  // namespace

@@ -1,5 +1,5 @@
-#include <polyfab/io/error.h>
 #include <polyfab/examples/examples.h>
+#include <polyfab/io/error.h>
 #include <polyfab/vdbcore/lattice_grid.h>
 #include <polyfab/vdbcore/pair.h>
 #include <tbb/global_control.h>
@@ -142,7 +142,8 @@ TEST(Lattice, AbsurdResolutionIsRefusedBeforeAllocating) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MiB"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lower lattice.resolution"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lower lattice.resolution"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -152,9 +153,10 @@ TEST(Lattice, SelfOverlappingPolycubeIsAGeometryError) {
   io::Mesh twice = ex.polycubeSurface;
   const int n = int(twice.points.size());
   for (const auto& p : ex.polycubeSurface.points) twice.points.push_back(p);
-  for (auto f : ex.polycubeSurface.faces) {
-    for (int& v : f) v += n;
-    twice.faces.push_back(f);
+  for (const auto f : ex.polycubeSurface.faces) {
+    std::vector<int> shifted = f.vector();
+    for (int& v : shifted) v += n;
+    twice.faces.push_back(shifted);
   }
   auto pair = vdbcore::makePair(twice, twice);
   vdbcore::SnapOptions o;

@@ -26,7 +26,7 @@ namespace {
 constexpr std::array<std::array<int, 4>, 6> kHexTets{
     {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}}};
 
-std::string elementString(const std::vector<int>& e) {
+std::string elementString(io::FaceList::ConstFace e) {
   std::ostringstream s;
   s << "(";
   for (std::size_t i = 0; i < e.size(); ++i) s << (i ? " " : "") << e[i] + 1;
@@ -37,22 +37,21 @@ std::string elementString(const std::vector<int>& e) {
 // Elements of a mesh as vertex lists: surface faces, tets or hexes.
 // Surface faces are returned as they are (no copy of millions of small vectors); tets and
 // hexes are copied into @a storage.
-const std::vector<std::vector<int>>& elementsOf(const io::Mesh& m,
-                                                std::vector<std::vector<int>>& storage) {
+const io::FaceList& elementsOf(const io::Mesh& m, io::FaceList& storage) {
   if (!m.tets.empty())
-    for (const auto& t : m.tets) storage.emplace_back(t.begin(), t.end());
+    for (const auto& t : m.tets) storage.push_back(t);
   else if (!m.hexes.empty())
-    for (const auto& h : m.hexes) storage.emplace_back(h.begin(), h.end());
+    for (const auto& h : m.hexes) storage.push_back(h);
   else
     return m.faces;
   return storage;
 }
 
 // Same vertices (as sets)? Small elements on the stack.
-bool sameVertexSet(const std::vector<int>& a, const std::vector<int>& b) {
+bool sameVertexSet(io::FaceList::ConstFace a, io::FaceList::ConstFace b) {
   if (a.size() != b.size()) return false;
   if (a.size() > 8) {
-    std::vector<int> x = a, y = b;
+    std::vector<int> x = a.vector(), y = b.vector();
     std::sort(x.begin(), x.end());
     std::sort(y.begin(), y.end());
     return x == y;
@@ -195,7 +194,7 @@ void surfaceTopology(const std::vector<std::array<int, 3>>& tris, std::size_t nP
   report.genus = int((2 * long(components) - chi) / 2);
 }
 
-std::vector<std::array<int, 3>> fanFaces(const std::vector<std::vector<int>>& faces) {
+std::vector<std::array<int, 3>> fanFaces(const io::FaceList& faces) {
   std::vector<std::size_t> first(faces.size() + 1, 0);  // of each face's triangles
   for (std::size_t f = 0; f < faces.size(); ++f)
     first[f + 1] = first[f] + (faces[f].size() > 2 ? faces[f].size() - 2 : 0);
@@ -322,7 +321,7 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
                      "give a surface pair or a volume pair of the same element type");
   if (model.points.empty()) throw InputError(polycubeName, 0, "the mesh has no vertices");
 
-  std::vector<std::vector<int>> modelStorage, polycubeStorage;
+  io::FaceList modelStorage, polycubeStorage;
   const auto& me = elementsOf(model, modelStorage);
   const auto& pe = elementsOf(polycube, polycubeStorage);
   const char* what = model.isVolume() ? "elements" : "faces";
@@ -334,7 +333,8 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
                      "a polycube map has the model's elements, one for one");
   if (pe.empty()) throw InputError(polycubeName, 0, std::string("the mesh has no ") + what);
   // Compare elements as vertex sets; in the same order first, else as sets of sets.
-  auto sorted = [](std::vector<int> e) {
+  auto sorted = [](io::FaceList::ConstFace face) {
+    std::vector<int> e = face.vector();
     std::sort(e.begin(), e.end());
     return e;
   };
@@ -346,7 +346,7 @@ MeshPair makePair(const io::Mesh& model, const io::Mesh& polycube, const std::st
   const bool sameOrder = !differ;
   if (!sameOrder) {
     std::map<std::vector<int>, int> modelSet;
-    for (const auto& e : me) modelSet[sorted(e)]++;
+    for (const auto e : me) modelSet[sorted(e)]++;
     for (std::size_t i = 0; i < pe.size(); ++i) {
       auto it = modelSet.find(sorted(pe[i]));
       if (it == modelSet.end() || it->second == 0)

@@ -56,7 +56,7 @@ struct WriteOptions {
 /// @throw IoError when the file cannot be written. The write is atomic: the data goes to a
 ///        temporary file beside @a path that is renamed over it only when complete.
 void writeMesh(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
-               const std::vector<std::vector<int>>& faces, const WriteOptions& options = {});
+               const FaceList& faces, const WriteOptions& options = {});
 
 /// @brief writeMesh() for quads (STL splits each along its 0-2 diagonal), without a heap
 ///        allocation per face; the same bytes as writeMesh() with the same faces.
@@ -67,7 +67,8 @@ void writeQuadMesh(const std::filesystem::path& path, const std::vector<Eigen::V
 /// @brief writeMesh() for triangles, without a heap allocation per face; the same bytes as
 ///        writeMesh() with the same faces.
 /// @throw as writeMesh().
-void writeTriangleMesh(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points,
+void writeTriangleMesh(const std::filesystem::path& path,
+                       const std::vector<Eigen::Vector3d>& points,
                        const std::vector<std::array<int, 3>>& triangles,
                        const WriteOptions& options = {});
 
