@@ -77,8 +77,10 @@ std::vector<int> unite(const std::vector<int>& a, const std::vector<int>& b) {
 
 }  // namespace
 
-std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest& test) {
+std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest& test,
+                                          int lowerBound) {
   const int n = int(g.size());
+  int live = n;
   std::vector<std::vector<int>> members(n);
   std::vector<double> volume = g.volume;
   std::vector<int> version(n, 0);
@@ -98,7 +100,7 @@ std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest
   for (int a = 0; a < n; ++a)
     for (const auto& [b, area] : shared[a])
       if (a < b) push(a, b);
-  while (!queue.empty()) {
+  while (!queue.empty() && live > lowerBound) {
     const auto [priority, na, nb, va, vb] = queue.top();
     queue.pop();
     const int a = -na, b = -nb;
@@ -108,6 +110,7 @@ std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest
     if (!verdict.fits || !verdict.accept) continue;
     members[a] = std::move(u);
     members[b].clear();
+    --live;
     volume[a] += volume[b];
     ++version[a];
     for (const auto& [c, area] : shared[b]) {
@@ -132,6 +135,11 @@ bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<in
   std::vector<std::vector<int>> trial = clusters;
   std::vector<int> trialOf = of;
   std::vector<std::pair<int, int>> refused;  // (node, target): targets only grow in a trial
+  // A node that every other cluster refused can never leave: the trial fails.
+  std::size_t others = 0;
+  for (std::size_t d = 0; d < clusters.size(); ++d)
+    others += d != std::size_t(c) && !clusters[d].empty();
+  std::map<int, std::size_t> refusals;  // node -> targets that refused it
   bool progress = true;
   while (!trial[c].empty() && progress) {
     progress = false;
@@ -147,7 +155,10 @@ bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<in
         if (std::count(refused.begin(), refused.end(), std::make_pair(node, d))) continue;
         std::vector<int> u = unite(trial[d], {node});
         const ClusterVerdict v = judge(test, u);
-        if (!v.fits) refused.emplace_back(node, d);
+        if (!v.fits) {
+          refused.emplace_back(node, d);
+          if (++refusals[node] == others) return false;
+        }
         if (!v.fits || !v.accept) continue;
         trial[d] = std::move(u);
         trial[c].erase(std::find(trial[c].begin(), trial[c].end(), node));
@@ -225,7 +236,7 @@ std::vector<int> bfsOrder(const MergeGraph& g, int start) {
 
 // Local moves until none helps: empty clusters into their neighbours, smallest first.
 std::vector<std::vector<int>> improve(const MergeGraph& graph, const ClusterTest& test,
-                                      std::vector<std::vector<int>> clusters) {
+                                      std::vector<std::vector<int>> clusters, int lowerBound) {
   std::vector<int> of(graph.size());
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (int n : clusters[c]) of[n] = int(c);
@@ -236,15 +247,21 @@ std::vector<std::vector<int>> improve(const MergeGraph& graph, const ClusterTest
     for (std::size_t c = 0; c < clusters.size(); ++c)
       if (!clusters[c].empty()) order.emplace_back(clusters[c].size(), int(c));
     std::sort(order.begin(), order.end());
-    for (const auto& [size, c] : order)
-      if (!clusters[c].empty() && emptyCluster(c, clusters, of, nb, test)) improved = true;
+    std::size_t live = order.size();
+    for (const auto& [size, c] : order) {
+      if (live <= std::size_t(std::max(lowerBound, 0))) return clusters;  // none can go
+      if (!clusters[c].empty() && emptyCluster(c, clusters, of, nb, test)) {
+        improved = true;
+        --live;
+      }
+    }
   }
   return clusters;
 }
 
 }  // namespace
 
-Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test) {
+Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test, int lowerBound) {
   if (graph.size() == 0) return {};
   // Starts: agglomeration, and region growing from the largest node, from a peripheral node
   // (last in breadth-first order from node 0) and from the leaves (fewest neighbours first,
@@ -266,8 +283,9 @@ Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test) {
   std::vector<Partition> results(4);
   tbb::parallel_for(0, 4, [&](int k) {
     std::vector<std::vector<int>> start =
-        k == 0 ? agglomerate(graph, test) : growRegions(graph, test, *orders[k - 1]);
-    results[std::size_t(k)] = makePartition(graph, test, improve(graph, test, std::move(start)));
+        k == 0 ? agglomerate(graph, test, lowerBound) : growRegions(graph, test, *orders[k - 1]);
+    results[std::size_t(k)] =
+        makePartition(graph, test, improve(graph, test, std::move(start), lowerBound));
   });
   Partition best = std::move(results[0]);
   for (std::size_t k = 1; k < results.size(); ++k)
@@ -539,7 +557,7 @@ Partition mergeBruteForce(const MergeGraph& graph, const ClusterTest& test) {
 
 Partition mergeClusters(const MergeGraph& graph, const ClusterTest& test,
                         const MergeOptions& options) {
-  Partition greedy = mergeGreedy(graph, test);
+  Partition greedy = mergeGreedy(graph, test, options.lowerBound);
   // Components of the graph, each solved exactly when small enough.
   const auto nb = neighbourLists(graph);
   std::vector<int> comp(graph.size(), -1);

@@ -513,6 +513,7 @@ Plan makePlan(const mapping::Pieces& pieces, const sweep::Decomposition& decompo
     MergeOptions search = options.search;
     search.capacity = plan.usable.prod();
     search.costCoversVolume = true;  // the cost is a box around the cluster
+    search.lowerBound = plan.lowerBound;
     partition = mergeClusters(graph, groupTest, search);
   }
   plan.exact = partition.exact;

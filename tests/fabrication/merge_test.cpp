@@ -3,6 +3,7 @@
 #include <polyfab/fabrication/merge.h>
 
 #include <algorithm>
+#include <iostream>
 #include <random>
 #include <set>
 
@@ -109,6 +110,40 @@ TEST(Merge, ExactBoundsKeepTheOptimumWithFewerTests) {
     }
   }
   EXPECT_LT(calls[1], calls[0]);  // the volume bound does prune
+}
+
+// A lower bound lets the greedy stop where no merge or emptied cluster can succeed: with the
+// brute-force optimum's count as the bound it finds the same partition as without one, testing
+// fewer sets (counted over all trials; the greedy reaches the optimum on many of them).
+TEST(Merge, GreedyStopsAtTheLowerBoundWithTheSamePartition) {
+  std::mt19937 rng(4242);
+  long calls[2] = {0, 0};
+  int atBound = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 6 + trial % 6;  // 6..11 nodes
+    const fab::MergeGraph g = randomGraph(rng, n, n / 2);
+    const double capacity = 9 + trial % 10;
+    const auto inner = capacityTest(g, capacity, 3 + trial % 5);
+    long counted = 0;
+    const fab::ClusterTest test = [&](const std::vector<int>& nodes) {
+      ++counted;
+      return inner(nodes);
+    };
+    const int optimum = int(fab::mergeBruteForce(g, test).clusters.size());
+    fab::Partition result[2];
+    for (int bounded : {0, 1}) {
+      counted = 0;
+      result[bounded] = fab::mergeGreedy(g, test, bounded ? optimum : 0);
+      calls[bounded] += counted;
+    }
+    EXPECT_EQ(result[1].clusters, result[0].clusters) << "trial " << trial;
+    EXPECT_NEAR(result[1].cost, result[0].cost, 1e-12) << "trial " << trial;
+    atBound += int(result[0].clusters.size()) == optimum;
+  }
+  EXPECT_GT(atBound, 20);
+  EXPECT_LT(calls[1], calls[0]);
+  std::cout << "greedy tests: " << calls[0] << " without the bound, " << calls[1] << " with it; "
+            << atBound << " of 60 at the optimum\n";
 }
 
 TEST(Merge, GreedyPartitionIsValidOnALargeGraph) {

@@ -53,6 +53,9 @@ struct MergeOptions {
   /// holds the piece), so the rest of a partial partition costs at least the rest's volume: a
   /// bound that lets mergeExact() drop partial partitions that cannot beat the best one.
   bool costCoversVolume = false;
+  /// No partition has fewer clusters (e.g. clusterLowerBound()): a greedy start that reaches
+  /// it stops trying to merge or empty clusters, which could only fail.
+  int lowerBound = 0;
 };
 
 /// @brief Recompute cost and cut area of @a clusters and order them canonically.
@@ -64,14 +67,15 @@ Partition makePartition(const MergeGraph& graph, const ClusterTest& test,
 ///        accepts it (tested when popped; a cluster's pairs are queued again when it grows).
 /// @return per node index, the members of the cluster kept there (empty where it was merged
 ///         into another), each sorted
-std::vector<std::vector<int>> agglomerate(const MergeGraph& graph, const ClusterTest& test);
+std::vector<std::vector<int>> agglomerate(const MergeGraph& graph, const ClusterTest& test,
+                                          int lowerBound = 0);
 
 /// @brief Four starts, run concurrently: greedy agglomeration (pairs by shared area over the
 ///        smaller part's volume^(2/3), tested when popped) and region growing from the largest
 ///        node, from a peripheral node and from the leaves (fewest neighbours first); each then
 ///        improved by local moves that empty a cluster into its neighbours. The best in start
-///        order wins.
-Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test);
+///        order wins. A start with @a lowerBound clusters (MergeOptions) is not improved further.
+Partition mergeGreedy(const MergeGraph& graph, const ClusterTest& test, int lowerBound = 0);
 
 /// @brief Branch and bound over connected clusters containing the lowest unassigned node, started
 ///        from @a start (an upper bound, e.g. mergeGreedy()); bounds: clusters so far plus the
