@@ -42,24 +42,33 @@ class TriangleScene {
     device.check("building the support scene");
   }
 
-  /// Distance from @a origin along the unit @a direction to the surface, or infinity.
-  double distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                  double tnear) const {
+  /// Distance from each of @a origins along the unit @a direction to the surface, or infinity:
+  /// one stream of parallel rays, marked coherent (Embree's stream API), into @a out.
+  void distances(const std::vector<Eigen::Vector3d>& origins, const Eigen::Vector3d& direction,
+                 double tnear, std::vector<double>& out) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit hit{};
-    hit.ray.org_x = float(origin.x());
-    hit.ray.org_y = float(origin.y());
-    hit.ray.org_z = float(origin.z());
-    hit.ray.dir_x = float(direction.x());
-    hit.ray.dir_y = float(direction.y());
-    hit.ray.dir_z = float(direction.z());
-    hit.ray.tnear = float(tnear);
-    hit.ray.tfar = std::numeric_limits<float>::infinity();
-    hit.ray.mask = ~0u;
-    hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(mScene.get(), &context, &hit);
-    return hit.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : double(hit.ray.tfar);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    std::vector<RTCRayHit> hits(origins.size());
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      RTCRayHit& hit = hits[i];
+      hit = RTCRayHit{};
+      hit.ray.org_x = float(origins[i].x());
+      hit.ray.org_y = float(origins[i].y());
+      hit.ray.org_z = float(origins[i].z());
+      hit.ray.dir_x = float(direction.x());
+      hit.ray.dir_y = float(direction.y());
+      hit.ray.dir_z = float(direction.z());
+      hit.ray.tnear = float(tnear);
+      hit.ray.tfar = std::numeric_limits<float>::infinity();
+      hit.ray.mask = ~0u;
+      hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    }
+    if (!hits.empty())
+      rtcIntersect1M(mScene.get(), &context, hits.data(), unsigned(hits.size()), sizeof(RTCRayHit));
+    out.resize(hits.size());
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      out[i] = hits[i].hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : double(hits[i].ray.tfar);
   }
 
  private:
@@ -87,16 +96,33 @@ struct SupportScene::Impl {
   const std::vector<std::array<int, 3>>& triangles;
   TriangleScene scene;
   double tnear = 0;
+  // Per triangle, unposed: (b - a) x (c - a), its norm and the centroid (the ray origin).
+  std::vector<Eigen::Vector3d> normals, centroids;
+  std::vector<double> doubleAreas;
 };
 
 SupportScene::SupportScene(const SupportEstimator& estimator,
                            const std::vector<Eigen::Vector3d>& points,
                            const std::vector<std::array<int, 3>>& triangles)
-    : mImpl(new Impl{points, triangles, TriangleScene(estimator.impl().device, points, triangles),
-                     0}) {
+    : mImpl(new Impl{points,
+                     triangles,
+                     TriangleScene(estimator.impl().device, points, triangles),
+                     0,
+                     {},
+                     {},
+                     {}}) {
   double extent = 0;
   for (const auto& p : points) extent = std::max(extent, p.cwiseAbs().maxCoeff());
   mImpl->tnear = 1e-6 * std::max(extent, 1.0);
+  mImpl->normals.resize(triangles.size());
+  mImpl->centroids.resize(triangles.size());
+  mImpl->doubleAreas.resize(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const auto& t = triangles[i];
+    mImpl->normals[i] = (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]);
+    mImpl->doubleAreas[i] = mImpl->normals[i].norm();
+    mImpl->centroids[i] = (points[t[0]] + points[t[1]] + points[t[2]]) / 3;
+  }
 }
 
 SupportScene::~SupportScene() = default;
@@ -104,21 +130,35 @@ SupportScene::~SupportScene() = default;
 Support SupportScene::estimate(const Pose& pose, const SupportOptions& options) const {
   Support support;
   const double limit = std::sin(options.overhangDegrees * M_PI / 180);
-  // Straight down in the pose, in the scene's (unposed) coordinates.
-  const Eigen::Vector3d down = pose.rotation.transpose() * -Eigen::Vector3d::UnitZ();
-  const auto& pts = mImpl->points;
-  for (const auto& t : mImpl->triangles) {
-    const Eigen::Vector3d a = pose.apply(pts[t[0]]), b = pose.apply(pts[t[1]]),
-                          c = pose.apply(pts[t[2]]);
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const double doubleArea = n.norm();
-    if (doubleArea == 0 || -n.z() / doubleArea <= limit) continue;
-    if (std::max({a.z(), b.z(), c.z()}) <= options.bedTolerance) continue;
-    const Eigen::Vector3d centroid = (a + b + c) / 3;
-    const Eigen::Vector3d origin = (pts[t[0]] + pts[t[1]] + pts[t[2]]) / 3;
-    const double height = std::min(centroid.z(), mImpl->scene.distance(origin, down, mImpl->tnear));
-    support.area += doubleArea / 2;
-    support.volume += (-n.z() / 2) * std::max(height, 0.0);
+  // Straight down in the pose, in the scene's (unposed) coordinates; heights in the pose are
+  // up . p + lift, and a posed normal's z is up . n.
+  const Eigen::Vector3d up = pose.rotation.row(2).transpose();
+  const Eigen::Vector3d down = -up;
+  const double lift = pose.translation.z();
+  const Impl& m = *mImpl;
+  std::vector<double> z(m.points.size());
+  for (std::size_t i = 0; i < m.points.size(); ++i) z[i] = up.dot(m.points[i]) + lift;
+  // The faces that need support: facing down more steeply than the limit, not on the bed.
+  std::vector<std::size_t> faces;
+  std::vector<Eigen::Vector3d> origins;
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    const auto& t = m.triangles[i];
+    const double doubleArea = m.doubleAreas[i];
+    if (doubleArea == 0 || -up.dot(m.normals[i]) / doubleArea <= limit) continue;
+    if (std::max({z[std::size_t(t[0])], z[std::size_t(t[1])], z[std::size_t(t[2])]}) <=
+        options.bedTolerance)
+      continue;
+    faces.push_back(i);
+    origins.push_back(m.centroids[i]);
+  }
+  std::vector<double> below;
+  m.scene.distances(origins, down, m.tnear, below);
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const std::size_t i = faces[k];
+    const double centroid = up.dot(m.centroids[i]) + lift;
+    const double height = std::min(centroid, below[k]);
+    support.area += m.doubleAreas[i] / 2;
+    support.volume += (-up.dot(m.normals[i]) / 2) * std::max(height, 0.0);
     ++support.faces;
   }
   return support;
