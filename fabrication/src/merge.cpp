@@ -646,7 +646,33 @@ int clusterLowerBound(const MergeGraph& graph, const ClusterTest& test, double c
     }
     if (ok) apart.push_back(x);
   }
-  return std::max(bound, int(apart.size()));
+  bound = std::max(bound, int(apart.size()));
+  // Clusters are connected: one per component at least; and two when the whole does not fit.
+  const auto nb = neighbourLists(graph);
+  std::vector<std::uint8_t> seen(graph.size(), 0);
+  int components = 0;
+  for (std::size_t s = 0; s < graph.size(); ++s) {
+    if (seen[s]) continue;
+    ++components;
+    std::vector<int> stack{int(s)};
+    seen[s] = 1;
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      for (const auto& [y, area] : nb[std::size_t(x)])
+        if (!seen[std::size_t(y)]) {
+          seen[std::size_t(y)] = 1;
+          stack.push_back(y);
+        }
+    }
+  }
+  bound = std::max(bound, components);
+  if (bound < 2 && graph.size() > 1) {
+    std::vector<int> all(graph.size());
+    std::iota(all.begin(), all.end(), 0);
+    if (!test(all).fits) bound = 2;
+  }
+  return bound;
 }
 
 }  // namespace polyfab::fabrication

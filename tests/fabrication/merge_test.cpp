@@ -146,6 +146,28 @@ TEST(Merge, GreedyStopsAtTheLowerBoundWithTheSamePartition) {
             << atBound << " of 60 at the optimum\n";
 }
 
+// The bound's cheap parts on hand-made graphs: clusters are connected (two components need two),
+// and a whole that does not fit needs two even when every pair fits and the volume fits.
+TEST(Merge, LowerBoundCountsComponentsAndAWholeThatDoesNotFit) {
+  fab::MergeGraph path;  // 0 - 1 - 2 - 3, volumes 1
+  path.volume = {1, 1, 1, 1};
+  path.edges = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}};
+  const auto fitsUpTo = [](std::size_t most) {
+    return [most](const std::vector<int>& nodes) {
+      const bool fits = nodes.size() <= most;
+      return fab::ClusterVerdict{fits, fits, double(nodes.size())};
+    };
+  };
+  EXPECT_EQ(fab::clusterLowerBound(path, fitsUpTo(4), 100), 1);
+  EXPECT_EQ(fab::clusterLowerBound(path, fitsUpTo(3), 100), 2);  // every pair fits, not all
+  EXPECT_EQ(fab::mergeBruteForce(path, fitsUpTo(3)).clusters.size(), 2u);
+  fab::MergeGraph apart = path;  // 0 - 1   2 - 3
+  apart.edges = {{0, 1, 1}, {2, 3, 1}};
+  EXPECT_EQ(fab::clusterLowerBound(apart, fitsUpTo(4), 100), 2);
+  EXPECT_EQ(fab::mergeBruteForce(apart, fitsUpTo(4)).clusters.size(), 2u);
+  EXPECT_EQ(fab::clusterLowerBound(path, fitsUpTo(4), 1.5), 3);  // the volume bound still rules
+}
+
 TEST(Merge, GreedyPartitionIsValidOnALargeGraph) {
   std::mt19937 rng(7);
   const fab::MergeGraph g = randomGraph(rng, 200, 200);

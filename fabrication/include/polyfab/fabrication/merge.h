@@ -95,9 +95,10 @@ Partition mergeBruteForce(const MergeGraph& graph, const ClusterTest& test);
 Partition mergeClusters(const MergeGraph& graph, const ClusterTest& test,
                         const MergeOptions& options = {});
 
-/// @brief A lower bound on the clusters of any partition: the larger of ceil(total volume /
-///        capacity) and a set of nodes no two of which fit together (greedy, largest first, over
-///        at most @a candidates nodes).
+/// @brief A lower bound on the clusters of any partition: the largest of ceil(total volume /
+///        capacity), a set of nodes no two of which fit together (greedy, largest first, over
+///        at most @a candidates nodes), the connected components, and 2 when all the nodes
+///        together do not fit.
 int clusterLowerBound(const MergeGraph& graph, const ClusterTest& test, double capacity,
                       int candidates = 40);
 
