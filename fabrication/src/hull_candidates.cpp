@@ -305,21 +305,41 @@ struct PartsInFrame {
   Eigen::Matrix<double, 3, 9> directions;  // key j of p is (up to rounding) directions.col(j) . p
   double margin = 0;
 
+  // Seeded by every part's extreme points, or with @a unionOnly by the union's own (the points
+  // of the parts' extremes that are extreme over all parts: no point turned per part).
   PartsInFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
-               const std::vector<const HullExtremes*>& extremes, const Eigen::Matrix3d& f) {
+               const std::vector<const HullExtremes*>& extremes, const Eigen::Matrix3d& f,
+               bool unionOnly) {
     double scale = 0;
+    const auto seed = [&](const Eigen::Vector3d& p) {
+      const FrameKeys keys = frameKeys(f.transpose() * p);
+      seeds.lo = seeds.lo.min(keys);
+      seeds.hi = seeds.hi.max(keys);
+    };
+    std::array<double, 14> best;
+    std::array<const Eigen::Vector3d*, 14> at{};
     for (std::size_t k = 0; k < parts.size(); ++k) {
       const HullExtremes& x = *extremes[k];
       if (x.size == 0) continue;
-      for (int j = 0; j < 7; ++j)
-        for (std::size_t i : {x.low[j], x.high[j]}) {
-          const FrameKeys keys = frameKeys(f.transpose() * (*parts[k])[i]);
-          seeds.lo = seeds.lo.min(keys);
-          seeds.hi = seeds.hi.max(keys);
+      for (int j = 0; j < 7; ++j) {
+        if (!unionOnly) {
+          for (std::size_t i : {x.low[j], x.high[j]}) seed((*parts[k])[i]);
+          continue;
         }
+        if (!at[j] || x.lowest[j] < best[j]) {
+          best[j] = x.lowest[j];
+          at[j] = &(*parts[k])[x.low[j]];
+        }
+        if (!at[7 + j] || x.highest[j] > best[7 + j]) {
+          best[7 + j] = x.highest[j];
+          at[7 + j] = &(*parts[k])[x.high[j]];
+        }
+      }
       for (int a = 0; a < 3; ++a)
         scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
     }
+    for (const Eigen::Vector3d* p : at)
+      if (p) seed(*p);
     directions << f.col(0), f.col(1), f.col(2), f.col(1) + f.col(2), f.col(1) - f.col(2),
         f.col(2) + f.col(0), f.col(2) - f.col(0), f.col(0) + f.col(1), f.col(0) - f.col(1);
     margin = 1e-11 * scale;
@@ -343,7 +363,8 @@ struct PartsInFrame {
 FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
                           const std::vector<const HullExtremes*>& extremes,
                           const Eigen::Matrix3d& frame, int keys) {
-  const PartsInFrame in(parts, extremes, frame);
+  // The box alone is exact whatever the seeds: the union's extreme points seed it.
+  const PartsInFrame in(parts, extremes, frame, keys >= 1 && keys <= 3);
   FrameExtents e = in.seeds;  // seeded, so that most runs fall inside
   // A box (of a part, or of a run of its points) that maps strictly inside every extent cannot
   // move them.
@@ -376,7 +397,11 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
       }
     }
   }
-  if (keys < 9) {  // only the first keys are the points'
+  if (keys == 0) return in.seeds;
+  if (keys <= 3) {  // the other keys are not known
+    e.lo.tail(9 - keys).setConstant(INFINITY);
+    e.hi.tail(9 - keys).setConstant(-INFINITY);
+  } else if (keys < 9) {  // only the first keys are the points'
     e.lo.tail(9 - keys) = in.seeds.lo.tail(9 - keys);
     e.hi.tail(9 - keys) = in.seeds.hi.tail(9 - keys);
   }

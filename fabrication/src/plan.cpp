@@ -14,6 +14,7 @@
 #include <optional>
 #include <queue>
 #include <tuple>
+#include <unordered_map>
 
 #include "hull_points.h"
 
@@ -186,8 +187,7 @@ class Judge {
     v.frame = moments.frame();
     // The members' box to the bit, without reading most of their points (the other keys are
     // those of their extreme points).
-    const detail::FrameExtents extents =
-        detail::frameExtents(parts.points, parts.extremes, v.frame, 3);
+    detail::FrameExtents extents = detail::frameExtents(parts.points, parts.extremes, v.frame, 3);
     const OrientedBox framed = detail::frameBox(extents, v.frame);
     v.thickness = framed.size().minCoeff();
     v.sliver = v.thickness < mOptions.minThickness;
@@ -201,7 +201,7 @@ class Judge {
       if (acceptOnly && interlocked(members)) {
         v.fits = true;  // not known: the merge refuses it anyway
         v.freeDirections = 0;
-        v.box = isLatticeBox(members);
+        v.box = mOptions.merge == MergeMode::Box && isLatticeBox(members);
         const std::lock_guard<std::mutex> lock(mMutex);
         return mInterlocked.emplace(members, v).first->second;
       }
@@ -209,6 +209,10 @@ class Judge {
       // its rotation bound where it can be: on the box and the extents of the members' extreme
       // points (inside the true ones, and the bound is monotone in them), then on those of the
       // hull candidates (the same as all the points').
+      const detail::FrameExtents inner =
+          detail::frameExtents(parts.points, parts.extremes, v.frame, 0);
+      extents.lo.tail(6) = inner.lo.tail(6);
+      extents.hi.tail(6) = inner.hi.tail(6);
       if (!detail::noRotationFits(extents, mUsable)) {
         const std::vector<Eigen::Vector3d> points = candidates(parts);
         if (!detail::noRotationFits(detail::frameExtents(points, v.frame), mUsable)) {
@@ -219,7 +223,7 @@ class Judge {
         }
       }
     }
-    v.box = isLatticeBox(members);
+    v.box = mOptions.merge == MergeMode::Box && isLatticeBox(members);
     if (mOptions.merge == MergeMode::Free && v.fits && members.size() > 1)
       v.freeDirections = mRemovability.freeDirections(cuboidsOf(members));
     const std::lock_guard<std::mutex> lock(mMutex);  // another thread may have added it
@@ -275,8 +279,17 @@ class Judge {
   const PlanOptions& mOptions;
   Eigen::Vector3d mUsable;
   Removability mRemovability;
-  std::map<std::vector<int>, Verdict> mMemo;         // node references stay valid on insertion
-  std::map<std::vector<int>, Verdict> mInterlocked;  ///< acceptOnly verdicts not searched
+  // A set's hash: one pass over it (a tree map compared long member lists at every level).
+  struct MembersHash {
+    std::size_t operator()(const std::vector<int>& members) const {
+      std::uint64_t h = 1469598103934665603ull;
+      for (int m : members) h = (h ^ std::uint64_t(std::uint32_t(m))) * 1099511628211ull;
+      return std::size_t(h ^ (h >> 29));
+    }
+  };
+  using Memo = std::unordered_map<std::vector<int>, Verdict, MembersHash>;
+  Memo mMemo;         // node references stay valid on insertion
+  Memo mInterlocked;  ///< acceptOnly verdicts not searched
   std::mutex mMutex;
 };
 
