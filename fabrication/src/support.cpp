@@ -31,13 +31,16 @@ class TriangleScene {
     }
     // A few rays per triangle follow, so the build is most of the cost on large pieces: the fast
     // (Morton) build of a compact tree (indices, not copies: less memory to fault in), on every
-    // thread. A 2.4 M-triangle piece: 3.4 s -> about 1 s. Ray hit distances do not depend on the
-    // tree (unlike the mapping's nearest-point ties), so neither does the estimate.
+    // thread. A 2.4 M-triangle piece: 3.4 s -> about 1 s. The scene's own quality too: with the
+    // geometry's alone Embree still built the scene's tree at medium quality (10 k triangles
+    // on one thread 1.6 -> 0.7 ms). Ray hit distances do not depend on the tree (unlike the
+    // mapping's nearest-point ties), so neither does the estimate.
     rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_LOW);
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(mScene.get(), geometry);
     rtcReleaseGeometry(geometry);
     rtcSetSceneFlags(mScene.get(), RTC_SCENE_FLAG_COMPACT);
+    rtcSetSceneBuildQuality(mScene.get(), RTC_BUILD_QUALITY_LOW);
     rtcCommitScene(mScene.get());
     device.check("building the support scene");
   }
