@@ -121,25 +121,26 @@ class PlaneBounds {
   PlaneBounds(const std::vector<Plane>& planes, double eps, double scale) {
     for (const Plane& h : planes) {
       mPlanes.push_back({h.normal, h.offset - eps - 1e-12 * scale});
-      mPositive.push_back(h.normal.array() > 0);
+      mSpread.push_back(h.normal.cwiseAbs());
     }
   }
-  // The planes of @a among that the box [lo, hi] may cross, in order.
+  // The planes of @a among that the box [lo, hi] may cross, in order. The normal's greatest
+  // value over the box, n . centre + |n| . half-size, without a branch per axis; its rounding
+  // differs from the corner's dot product far below the margin.
   void crossing(const std::vector<int>& among, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                 std::vector<int>& out) const {
     out.clear();
+    const Eigen::Vector3d centre = (lo + hi) / 2, half = (hi - lo) / 2;
     for (int i : among) {
       const Plane& h = mPlanes[std::size_t(i)];
-      const auto& positive = mPositive[std::size_t(i)];
-      double bound = 0;  // the normal's greatest value over the box: at the corner it points to
-      for (int a = 0; a < 3; ++a) bound += h.normal[a] * (positive[a] ? hi[a] : lo[a]);
+      const double bound = h.normal.dot(centre) + mSpread[std::size_t(i)].dot(half);
       if (!(bound < h.offset)) out.push_back(i);
     }
   }
 
  private:
   std::vector<Plane> mPlanes;
-  std::vector<Eigen::Array<bool, 3, 1>> mPositive;
+  std::vector<Eigen::Vector3d> mSpread;  // |normal|, per axis
 };
 
 }  // namespace
