@@ -1,6 +1,7 @@
 #include <polyfab/fabrication/merge.h>
 #include <polyfab/io/error.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -128,10 +129,19 @@ std::vector<std::vector<int>> agglomerate(const MergeGraph& g, const ClusterTest
 
 namespace {
 
-// Try to move every node of cluster @a c into adjacent other clusters; commit only if c empties.
-bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<int>& of,
-                  const std::vector<std::vector<std::pair<int, double>>>& nb,
-                  const ClusterTest& test) {
+// The clusters after a trial to empty one of them, if it emptied.
+struct Emptied {
+  bool ok = false;
+  std::vector<std::vector<int>> clusters;
+  std::vector<int> of;
+};
+
+// Try to move every node of cluster @a c into adjacent other clusters (on copies).
+Emptied emptyCluster(int c, const std::vector<std::vector<int>>& clusters,
+                     const std::vector<int>& of,
+                     const std::vector<std::vector<std::pair<int, double>>>& nb,
+                     const ClusterTest& test) {
+  Emptied result;
   std::vector<std::vector<int>> trial = clusters;
   std::vector<int> trialOf = of;
   std::vector<std::pair<int, int>> refused;  // (node, target): targets only grow in a trial
@@ -157,7 +167,7 @@ bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<in
         const ClusterVerdict v = judge(test, u);
         if (!v.fits) {
           refused.emplace_back(node, d);
-          if (++refusals[node] == others) return false;
+          if (++refusals[node] == others) return result;
         }
         if (!v.fits || !v.accept) continue;
         trial[d] = std::move(u);
@@ -168,10 +178,11 @@ bool emptyCluster(int c, std::vector<std::vector<int>>& clusters, std::vector<in
       }
     }
   }
-  if (!trial[c].empty()) return false;
-  clusters = std::move(trial);
-  of = std::move(trialOf);
-  return true;
+  if (!trial[c].empty()) return result;
+  result.ok = true;
+  result.clusters = std::move(trial);
+  result.of = std::move(trialOf);
+  return result;
 }
 
 // Region growing: from each seed in @a order not yet taken, add the untaken neighbour sharing the
@@ -234,13 +245,21 @@ std::vector<int> bfsOrder(const MergeGraph& g, int start) {
   return order;
 }
 
-// Local moves until none helps: empty clusters into their neighbours, smallest first.
+// Local moves until none helps: empty clusters into their neighbours, smallest first. Most
+// trials fail and leave the clusters as they were, so the next one in order is tried beside
+// each on another thread: taken when this one failed (the same state it was tried on), else
+// tried again after it. The same moves as one trial at a time.
 std::vector<std::vector<int>> improve(const MergeGraph& graph, const ClusterTest& test,
                                       std::vector<std::vector<int>> clusters, int lowerBound) {
   std::vector<int> of(graph.size());
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (int n : clusters[c]) of[n] = int(c);
   const auto nb = neighbourLists(graph);
+  const std::size_t bound = std::size_t(std::max(lowerBound, 0));
+  const auto commit = [&](Emptied& e) {
+    clusters = std::move(e.clusters);
+    of = std::move(e.of);
+  };
   for (bool improved = true; improved;) {
     improved = false;
     std::vector<std::pair<std::size_t, int>> order;
@@ -248,12 +267,33 @@ std::vector<std::vector<int>> improve(const MergeGraph& graph, const ClusterTest
       if (!clusters[c].empty()) order.emplace_back(clusters[c].size(), int(c));
     std::sort(order.begin(), order.end());
     std::size_t live = order.size();
-    for (const auto& [size, c] : order) {
-      if (live <= std::size_t(std::max(lowerBound, 0))) return clusters;  // none can go
-      if (!clusters[c].empty() && emptyCluster(c, clusters, of, nb, test)) {
+    const auto nextLive = [&](std::size_t i) {
+      while (i < order.size() && clusters[std::size_t(order[i].second)].empty()) ++i;
+      return i;
+    };
+    for (std::size_t i = nextLive(0); i < order.size();) {
+      if (live <= bound) return clusters;  // none can go
+      const std::size_t j = nextLive(i + 1);
+      Emptied first, second;
+      if (j < order.size())
+        tbb::parallel_invoke(
+            [&] { first = emptyCluster(order[i].second, clusters, of, nb, test); },
+            [&] { second = emptyCluster(order[j].second, clusters, of, nb, test); });
+      else
+        first = emptyCluster(order[i].second, clusters, of, nb, test);
+      if (first.ok) {
+        commit(first);
+        improved = true;
+        --live;
+        i = nextLive(i + 1);
+        continue;
+      }
+      if (j < order.size() && second.ok) {
+        commit(second);
         improved = true;
         --live;
       }
+      i = nextLive(j + 1);
     }
   }
   return clusters;

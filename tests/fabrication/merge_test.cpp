@@ -1,6 +1,7 @@
 // The merge searches against their brute-force twin on small random graphs.
 #include <gtest/gtest.h>
 #include <polyfab/fabrication/merge.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <iostream>
@@ -166,6 +167,28 @@ TEST(Merge, LowerBoundCountsComponentsAndAWholeThatDoesNotFit) {
   EXPECT_EQ(fab::clusterLowerBound(apart, fitsUpTo(4), 100), 2);
   EXPECT_EQ(fab::mergeBruteForce(apart, fitsUpTo(4)).clusters.size(), 2u);
   EXPECT_EQ(fab::clusterLowerBound(path, fitsUpTo(4), 1.5), 3);  // the volume bound still rules
+}
+
+// The greedy's starts and its speculative trials (the next cluster emptied beside each on
+// another thread) give the partition of one thread on any thread count.
+TEST(Merge, GreedyIsTheSameOnOneThreadAndOnAll) {
+  std::mt19937 rng(99);
+  int improved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 20 + trial;
+    const fab::MergeGraph g = randomGraph(rng, n, n);
+    const auto test = capacityTest(g, 12 + trial % 9, 4 + trial % 7);
+    fab::Partition one;
+    {
+      tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+      one = fab::mergeGreedy(g, test, trial % 3);
+    }
+    const fab::Partition all = fab::mergeGreedy(g, test, trial % 3);
+    EXPECT_EQ(all.clusters, one.clusters) << "trial " << trial;
+    EXPECT_EQ(all.cost, one.cost) << "trial " << trial;
+    improved += all.clusters.size() < std::size_t(n);
+  }
+  EXPECT_EQ(improved, 40);
 }
 
 TEST(Merge, GreedyPartitionIsValidOnALargeGraph) {
