@@ -317,30 +317,16 @@ struct PartsInFrame {
       seeds.lo = seeds.lo.min(keys);
       seeds.hi = seeds.hi.max(keys);
     };
-    std::array<double, 14> best;
-    std::array<const Eigen::Vector3d*, 14> at{};
     for (std::size_t k = 0; k < parts.size(); ++k) {
       const HullExtremes& x = *extremes[k];
       if (x.size == 0) continue;
-      for (int j = 0; j < 7; ++j) {
-        if (!unionOnly) {
-          for (std::size_t i : {x.low[j], x.high[j]}) seed((*parts[k])[i]);
-          continue;
-        }
-        if (!at[j] || x.lowest[j] < best[j]) {
-          best[j] = x.lowest[j];
-          at[j] = &(*parts[k])[x.low[j]];
-        }
-        if (!at[7 + j] || x.highest[j] > best[7 + j]) {
-          best[7 + j] = x.highest[j];
-          at[7 + j] = &(*parts[k])[x.high[j]];
-        }
-      }
+      for (int j = 0; j < 7 && !unionOnly; ++j)
+        for (std::size_t i : {x.low[j], x.high[j]}) seed((*parts[k])[i]);
       for (int a = 0; a < 3; ++a)
         scale = std::max({scale, std::abs(x.lowest[a]), std::abs(x.highest[a])});
     }
-    for (const Eigen::Vector3d* p : at)
-      if (p) seed(*p);
+    if (unionOnly)
+      for (const Eigen::Vector3d& p : mergeExtremes(parts, extremes).corners) seed(p);
     directions << f.col(0), f.col(1), f.col(2), f.col(1) + f.col(2), f.col(1) - f.col(2),
         f.col(2) + f.col(0), f.col(2) - f.col(0), f.col(0) + f.col(1), f.col(0) - f.col(1);
     margin = 1e-11 * scale;

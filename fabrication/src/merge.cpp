@@ -31,6 +31,32 @@ std::vector<std::vector<std::pair<int, double>>> neighbourLists(const MergeGraph
   return nb;
 }
 
+// The connected components of @a g, each sorted, in order of their smallest node; @a comp the
+// component of each node.
+std::vector<std::vector<int>> connectedComponents(const MergeGraph& g, std::vector<int>& comp) {
+  const auto nb = neighbourLists(g);
+  comp.assign(g.size(), -1);
+  std::vector<std::vector<int>> components;
+  for (std::size_t s = 0; s < g.size(); ++s) {
+    if (comp[s] >= 0) continue;
+    components.emplace_back();
+    std::vector<int> stack{int(s)};
+    comp[s] = int(components.size() - 1);
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      components.back().push_back(x);
+      for (const auto& [m, a] : nb[std::size_t(x)])
+        if (comp[std::size_t(m)] < 0) {
+          comp[std::size_t(m)] = comp[s];
+          stack.push_back(m);
+        }
+    }
+    std::sort(components.back().begin(), components.back().end());
+  }
+  return components;
+}
+
 ClusterVerdict judge(const ClusterTest& test, const std::vector<int>& nodes) {
   ClusterVerdict v = test(nodes);
   if (nodes.size() == 1) v.fits = v.accept = true;  // a part is always its own cluster
@@ -599,26 +625,8 @@ Partition mergeClusters(const MergeGraph& graph, const ClusterTest& test,
                         const MergeOptions& options) {
   Partition greedy = mergeGreedy(graph, test, options.lowerBound);
   // Components of the graph, each solved exactly when small enough.
-  const auto nb = neighbourLists(graph);
-  std::vector<int> comp(graph.size(), -1);
-  std::vector<std::vector<int>> components;
-  for (std::size_t s = 0; s < graph.size(); ++s) {
-    if (comp[s] >= 0) continue;
-    components.emplace_back();
-    std::vector<int> stack{int(s)};
-    comp[s] = int(components.size() - 1);
-    while (!stack.empty()) {
-      const int x = stack.back();
-      stack.pop_back();
-      components.back().push_back(x);
-      for (const auto& [m, a] : nb[x])
-        if (comp[m] < 0) {
-          comp[m] = comp[s];
-          stack.push_back(m);
-        }
-    }
-    std::sort(components.back().begin(), components.back().end());
-  }
+  std::vector<int> comp;
+  const std::vector<std::vector<int>> components = connectedComponents(graph, comp);
   std::vector<std::vector<int>> clusters;
   bool exact = true;
   for (const auto& nodes : components) {
@@ -688,25 +696,8 @@ int clusterLowerBound(const MergeGraph& graph, const ClusterTest& test, double c
   }
   bound = std::max(bound, int(apart.size()));
   // Clusters are connected: one per component at least; and two when the whole does not fit.
-  const auto nb = neighbourLists(graph);
-  std::vector<std::uint8_t> seen(graph.size(), 0);
-  int components = 0;
-  for (std::size_t s = 0; s < graph.size(); ++s) {
-    if (seen[s]) continue;
-    ++components;
-    std::vector<int> stack{int(s)};
-    seen[s] = 1;
-    while (!stack.empty()) {
-      const int x = stack.back();
-      stack.pop_back();
-      for (const auto& [y, area] : nb[std::size_t(x)])
-        if (!seen[std::size_t(y)]) {
-          seen[std::size_t(y)] = 1;
-          stack.push_back(y);
-        }
-    }
-  }
-  bound = std::max(bound, components);
+  std::vector<int> comp;
+  bound = std::max(bound, int(connectedComponents(graph, comp).size()));
   if (bound < 2 && graph.size() > 1) {
     std::vector<int> all(graph.size());
     std::iota(all.begin(), all.end(), 0);

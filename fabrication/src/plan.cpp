@@ -193,12 +193,19 @@ class Judge {
     v.sliver = v.thickness < mOptions.minThickness;
     v.search.smallest = v.search.fitting = framed;
     v.volume = framed.volume();
+    // A free merge's interlock test, computed once (the acceptOnly test needs it first).
+    std::optional<std::uint8_t> free;
+    const auto freeDirections = [&] {
+      if (!free) free = mRemovability.freeDirections(cuboidsOf(members));
+      return *free;
+    };
     std::array<int, 3> permutation;
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
-      if (acceptOnly && interlocked(members)) {
+      if (acceptOnly && mOptions.merge == MergeMode::Free && members.size() > 1 &&
+          freeDirections() == 0) {
         v.fits = true;  // not known: the merge refuses it anyway
         v.freeDirections = 0;
         v.box = mOptions.merge == MergeMode::Box && isLatticeBox(members);
@@ -225,7 +232,7 @@ class Judge {
     }
     v.box = mOptions.merge == MergeMode::Box && isLatticeBox(members);
     if (mOptions.merge == MergeMode::Free && v.fits && members.size() > 1)
-      v.freeDirections = mRemovability.freeDirections(cuboidsOf(members));
+      v.freeDirections = freeDirections();
     const std::lock_guard<std::mutex> lock(mMutex);  // another thread may have added it
     return mMemo.emplace(members, v).first->second;
   }
@@ -246,12 +253,6 @@ class Judge {
     std::vector<Eigen::Vector3d> all;
     for (const auto* p : parts.points) all.insert(all.end(), p->begin(), p->end());
     return all;
-  }
-
-  // Whether a free merge would refuse the union of @a members for interlocking.
-  bool interlocked(const std::vector<int>& members) const {
-    return mOptions.merge == MergeMode::Free && members.size() > 1 &&
-           mRemovability.freeDirections(cuboidsOf(members)) == 0;
   }
 
   std::vector<int> cuboidsOf(const std::vector<int>& members) const {

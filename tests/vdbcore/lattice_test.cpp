@@ -153,11 +153,7 @@ TEST(Lattice, SelfOverlappingPolycubeIsAGeometryError) {
   io::Mesh twice = ex.polycubeSurface;
   const int n = int(twice.points.size());
   for (const auto& p : ex.polycubeSurface.points) twice.points.push_back(p);
-  for (const auto f : ex.polycubeSurface.faces) {
-    std::vector<int> shifted = f.vector();
-    for (int& v : shifted) v += n;
-    twice.faces.push_back(shifted);
-  }
+  twice.faces.append(ex.polycubeSurface.faces, n);
   auto pair = vdbcore::makePair(twice, twice);
   vdbcore::SnapOptions o;
   o.scale = 1;
