@@ -24,83 +24,71 @@ OrientedBox boxInFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::
 
 namespace {
 
-// Akl-Toussaint: drop the points strictly inside the polygon of the extreme points along x, y,
-// x + y and x - y (they cannot be hull vertices), so that only few points are sorted.
-void dropInterior(std::vector<Eigen::Vector2d>& p) {
-  if (p.size() < 16) return;
-  // Min and max per key, first on ties.
-  const auto keys = [](const Eigen::Vector2d& q) {
-    return std::array<double, 4>{q.x(), q.y(), q.x() + q.y(), q.x() - q.y()};
-  };
-  std::array<std::size_t, 8> e{};
-  std::array<double, 8> best{};
-  for (int k = 0; k < 4; ++k) best[2 * k] = best[2 * k + 1] = keys(p[0])[k];
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    const std::array<double, 4> key = keys(p[i]);
-    for (int k = 0; k < 4; ++k) {
-      if (key[k] < best[2 * k]) {
-        best[2 * k] = key[k];
-        e[2 * k] = i;
-      }
-      if (key[k] > best[2 * k + 1]) {
-        best[2 * k + 1] = key[k];
-        e[2 * k + 1] = i;
-      }
+// Akl-Toussaint in 2D: the polygon of the extreme points along x, y, x + y and x - y, and the
+// test whether a point is strictly inside it (it cannot be a hull vertex), so that only few
+// points are sorted.
+class OctagonFilter {
+ public:
+  // @a corners: the extreme points in counter-clockwise order (min y, max x - y, max x,
+  // max x + y, max y, min x - y, min x, min x + y); @a lo, @a hi: the points' box.
+  OctagonFilter(const std::array<Eigen::Vector2d, 8>& corners, const Eigen::Vector2d& lo,
+                const Eigen::Vector2d& hi) {
+    for (const auto& c : corners)
+      if (mCount == 0 || mCorners[mCount - 1] != c) mCorners[mCount++] = c;
+    while (mCount > 1 && mCorners[0] == mCorners[mCount - 1]) --mCount;
+    if (mCount < 3) {
+      mCount = 0;  // no area: nothing is inside
+      return;
+    }
+    for (std::size_t i = 0; i < mCount; ++i) {
+      const Eigen::Vector2d& b = mCorners[i + 1 < mCount ? i + 1 : 0];
+      mEdges[i] = {mCorners[i], b - mCorners[i]};
+    }
+    // A box inside every edge by a margin far above the rounding of the edge tests (points
+    // within @c scale of the origin): the edge tests pass for all its points.
+    double scale = 0;
+    for (std::size_t i = 0; i < mCount; ++i)
+      scale = std::max({scale, std::abs(mCorners[i].x()), std::abs(mCorners[i].y())});
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < mCount; ++i) centre += mCorners[i];
+    centre /= double(mCount);
+    const Eigen::Vector2d half = (hi - lo) / 2;
+    double t = INFINITY;
+    for (std::size_t i = 0; i < mCount; ++i) {
+      const Edge& g = mEdges[i];
+      const double level = g.d.x() * (centre.y() - g.a.y()) - g.d.y() * (centre.x() - g.a.x());
+      const double margin = 1e-11 * (std::abs(g.d.x()) + std::abs(g.d.y())) * scale;
+      t = std::min(
+          t, (level - margin) / (std::abs(g.d.x()) * half.y() + std::abs(g.d.y()) * half.x()));
+    }
+    if (t > 0 && std::isfinite(t)) {
+      mLo = centre - t * (1 - 1e-6) * half;
+      mHi = centre + t * (1 - 1e-6) * half;
     }
   }
-  // Counter-clockwise order: min y, max x-y, max x, max x+y, max y, min x-y, min x, min x+y.
-  const std::size_t order[8] = {e[2], e[7], e[1], e[5], e[3], e[6], e[0], e[4]};
-  std::vector<Eigen::Vector2d> poly;
-  for (std::size_t i : order)
-    if (poly.empty() || poly.back() != p[i]) poly.push_back(p[i]);
-  while (poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
-  if (poly.size() < 3) return;
-  // Each edge from a to b: a, and b - a.
-  struct Edge {
-    Eigen::Vector2d a, d;
-  };
-  std::array<Edge, 8> edges;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& b = poly[i + 1 < n ? i + 1 : 0];
-    edges[i] = {poly[i], Eigen::Vector2d(b.x() - poly[i].x(), b.y() - poly[i].y())};
-  }
-  // A box inside every edge by a margin far above the rounding of the edge tests (points within
-  // @c scale of the origin): the edge tests pass for all its points.
-  double scale = 0;
-  for (const auto& v : poly) scale = std::max({scale, std::abs(v.x()), std::abs(v.y())});
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const auto& v : poly) centre += v;
-  centre /= double(n);
-  const Eigen::Vector2d half((best[1] - best[0]) / 2, (best[3] - best[2]) / 2);
-  double t = INFINITY;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Edge& g = edges[i];
-    const double level = g.d.x() * (centre.y() - g.a.y()) - g.d.y() * (centre.x() - g.a.x());
-    const double margin = 1e-11 * (std::abs(g.d.x()) + std::abs(g.d.y())) * scale;
-    t = std::min(t,
-                 (level - margin) / (std::abs(g.d.x()) * half.y() + std::abs(g.d.y()) * half.x()));
-  }
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
-  if (t > 0 && std::isfinite(t)) {
-    lo = centre - t * (1 - 1e-6) * half;
-    hi = centre + t * (1 - 1e-6) * half;
-  }
-  const auto inside = [&](const Eigen::Vector2d& q) {
-    if (q.x() > lo.x() && q.x() < hi.x() && q.y() > lo.y() && q.y() < hi.y()) return true;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Edge& g = edges[i];
+
+  bool inside(const Eigen::Vector2d& q) const {
+    if (mCount == 0) return false;
+    if (q.x() > mLo.x() && q.x() < mHi.x() && q.y() > mLo.y() && q.y() < mHi.y()) return true;
+    for (std::size_t i = 0; i < mCount; ++i) {
+      const Edge& g = mEdges[i];
       if (g.d.x() * (q.y() - g.a.y()) - g.d.y() * (q.x() - g.a.x()) <= 0) return false;
     }
     return true;
+  }
+
+ private:
+  struct Edge {
+    Eigen::Vector2d a, d;  // from a to a + d
   };
-  p.erase(std::remove_if(p.begin(), p.end(), inside), p.end());
-}
+  std::array<Eigen::Vector2d, 8> mCorners;
+  std::array<Edge, 8> mEdges;
+  std::size_t mCount = 0;
+  Eigen::Vector2d mLo = Eigen::Vector2d::Constant(INFINITY), mHi = -mLo;  // the inner box
+};
 
-}  // namespace
-
-std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
-  dropInterior(p);
+// Andrew's monotone chain over the points (sorted here).
+std::vector<Eigen::Vector2d> monotoneChain(std::vector<Eigen::Vector2d> p) {
   const auto less = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   };
@@ -123,6 +111,40 @@ std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
   }
   h.resize(k - 1);
   return h;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
+  if (p.size() >= 16) {
+    // Min and max of x, y, x + y, x - y (at 2k, 2k + 1), first on ties.
+    const auto keys = [](const Eigen::Vector2d& q) {
+      return std::array<double, 4>{q.x(), q.y(), q.x() + q.y(), q.x() - q.y()};
+    };
+    std::array<std::size_t, 8> e{};
+    std::array<double, 8> best{};
+    for (int k = 0; k < 4; ++k) best[2 * k] = best[2 * k + 1] = keys(p[0])[k];
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const std::array<double, 4> key = keys(p[i]);
+      for (int k = 0; k < 4; ++k) {
+        if (key[k] < best[2 * k]) {
+          best[2 * k] = key[k];
+          e[2 * k] = i;
+        }
+        if (key[k] > best[2 * k + 1]) {
+          best[2 * k + 1] = key[k];
+          e[2 * k + 1] = i;
+        }
+      }
+    }
+    const OctagonFilter filter(
+        {p[e[2]], p[e[7]], p[e[1]], p[e[5]], p[e[3]], p[e[6]], p[e[0]], p[e[4]]},
+        {best[0], best[2]}, {best[1], best[3]});
+    p.erase(std::remove_if(p.begin(), p.end(),
+                           [&](const Eigen::Vector2d& q) { return filter.inside(q); }),
+            p.end());
+  }
+  return monotoneChain(std::move(p));
 }
 
 bool fitsIn(const Eigen::Vector3d& size, const Eigen::Vector3d& usable,
@@ -187,40 +209,48 @@ bool cannotFitAbout(double height, const Eigen::Array4d& extents, const Eigen::V
   return height > sorted[2] * slack || diagonal > std::hypot(sorted[1], sorted[2]) * slack;
 }
 
-// Rectangles about axis k of @a frame: hull edge directions and even samples.
-void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame, int k,
-                 int samples, Search& search) {
-  const Eigen::Vector3d w = frame.col(k), u = frame.col((k + 1) % 3), v = frame.col((k + 2) % 3);
-  double wLo = INFINITY, wHi = -INFINITY;
-  Eigen::Array4d lo = Eigen::Array4d::Constant(INFINITY), hi = -lo;  // along u, v, u + v, u - v
-  std::vector<Eigen::Vector2d> flat;
-  flat.reserve(points.size());
-  for (const auto& p : points) {
-    const double x = p.dot(u), y = p.dot(v);
-    flat.emplace_back(x, y);
-    wLo = std::min(wLo, p.dot(w));
-    wHi = std::max(wHi, p.dot(w));
-    const Eigen::Array4d keys(x, y, x + y, x - y);
-    lo = lo.min(keys);
-    hi = hi.max(keys);
+// Rectangles about axis k of the points' frame: hull edge directions and even samples.
+void searchAbout(const detail::FramedPoints& f, int k, int samples, Search& search) {
+  if (f.q.empty()) return;
+  const int a = (k + 1) % 3, b = (k + 2) % 3;         // u, v: the rectangle's plane
+  const int sum = 3 + 2 * k, difference = 4 + 2 * k;  // keys u + v, u - v (frameKeys())
+  const detail::FrameExtents& e = f.extents;
+  const auto extent = [&](int j) { return e.hi[j] - e.lo[j]; };
+  if (search.firstFit &&
+      cannotFitAbout(extent(k),
+                     Eigen::Array4d(extent(a), extent(b), extent(sum), extent(difference)),
+                     search.usable))
+    return;
+  // The 2D hull in (u, v), of the points outside the octagon of their extremes along u, v,
+  // u + v and u - v (known from the keys).
+  const auto flat = [&](std::size_t i) { return Eigen::Vector2d(f.q[i][a], f.q[i][b]); };
+  const OctagonFilter filter(
+      {flat(f.low[b]), flat(f.high[difference]), flat(f.high[a]), flat(f.high[sum]),
+       flat(f.high[b]), flat(f.low[difference]), flat(f.low[a]), flat(f.low[sum])},
+      {e.lo[a], e.lo[b]}, {e.hi[a], e.hi[b]});
+  std::vector<Eigen::Vector2d> outside;
+  outside.reserve(64);
+  for (const auto& q : f.q) {
+    const Eigen::Vector2d p(q[a], q[b]);
+    if (!filter.inside(p)) outside.push_back(p);
   }
-  if (search.firstFit && cannotFitAbout(wHi - wLo, hi - lo, search.usable)) return;
-  const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(flat));
+  const std::vector<Eigen::Vector2d> hull = monotoneChain(std::move(outside));
   std::vector<double> angles;
   for (std::size_t i = 0; i < hull.size() && hull.size() >= 3; ++i) {
-    const Eigen::Vector2d e = hull[(i + 1) % hull.size()] - hull[i];
-    angles.push_back(std::atan2(e.y(), e.x()));
+    const Eigen::Vector2d d = hull[(i + 1) % hull.size()] - hull[i];
+    angles.push_back(std::atan2(d.y(), d.x()));
   }
   for (int s = 0; s < samples; ++s) angles.push_back(M_PI / 2 * s / samples);
-  for (double a : angles) {
+  const Eigen::Vector3d w = f.frame.col(k), u = f.frame.col(a), v = f.frame.col(b);
+  for (double angle : angles) {
     if (search.done()) return;
-    const double c = std::cos(a), s = std::sin(a);
+    const double c = std::cos(angle), s = std::sin(angle);
     OrientedBox box;
     box.axes.col(0) = c * u + s * v;
     box.axes.col(1) = -s * u + c * v;
     box.axes.col(2) = w;
-    box.lo = Eigen::Vector3d(INFINITY, INFINITY, wLo);
-    box.hi = Eigen::Vector3d(-INFINITY, -INFINITY, wHi);
+    box.lo = Eigen::Vector3d(INFINITY, INFINITY, e.lo[k]);
+    box.hi = Eigen::Vector3d(-INFINITY, -INFINITY, e.hi[k]);
     for (const auto& h : hull) {
       const double x = c * h.x() + s * h.y(), y = -s * h.x() + c * h.y();
       box.lo.head<2>() = box.lo.head<2>().cwiseMin(Eigen::Vector2d(x, y));
@@ -234,6 +264,27 @@ void searchAbout(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix
 
 namespace detail {
 
+FramedPoints inFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame) {
+  FramedPoints f;
+  f.frame = frame;
+  f.q.reserve(points.size());
+  for (const auto& p : points) {
+    const std::size_t i = f.q.size();
+    const FrameKeys keys = frameKeys(f.q.emplace_back(frame.transpose() * p));
+    for (int j = 0; j < 9; ++j) {  // first on ties
+      if (!(keys[j] >= f.extents.lo[j])) {
+        f.extents.lo[j] = keys[j];
+        f.low[std::size_t(j)] = i;
+      }
+      if (!(keys[j] <= f.extents.hi[j])) {
+        f.extents.hi[j] = keys[j];
+        f.high[std::size_t(j)] = i;
+      }
+    }
+  }
+  return f;
+}
+
 bool noRotationFits(const FrameExtents& x, const Eigen::Vector3d& usable) {
   const FrameKeys e = x.hi - x.lo;
   for (int k = 0; k < 3; ++k) {  // about axis k: u = axis k + 1, v = axis k + 2 (searchAbout())
@@ -243,13 +294,12 @@ bool noRotationFits(const FrameExtents& x, const Eigen::Vector3d& usable) {
   return true;
 }
 
-BoxSearch firstFitAboutFrame(const std::vector<Eigen::Vector3d>& candidates,
-                             const Eigen::Matrix3d& frame, const Eigen::Vector3d& usable,
+BoxSearch firstFitAboutFrame(const FramedPoints& candidates, const Eigen::Vector3d& usable,
                              int angleSamples, const OrientedBox& box) {
   Search search{usable, true, {}, false};
   search.offer(box);
   for (int k = 0; k < 3 && !search.done(); ++k)
-    searchAbout(candidates, frame, k, std::max(angleSamples, 1), search);
+    searchAbout(candidates, k, std::max(angleSamples, 1), search);
   if (!search.result.fits) search.result.fitting = search.result.smallest;
   return search.result;
 }
@@ -267,23 +317,23 @@ BoxSearch searchBoxes(const std::vector<Eigen::Vector3d>& all, const Eigen::Matr
   // Every candidate depends only on the hull's vertices: drop the points surely inside it (many,
   // for a union of pieces: their shared faces).
   const std::vector<Eigen::Vector3d> points = all.size() > 64 ? detail::hullCandidates(all) : all;
+  const detail::FramedPoints framed = detail::inFrame(points, frame);
+  const OrientedBox box = detail::frameBox(framed.extents, frame);
   if (options.firstFit && !options.aboutPrincipalAxes) {  // a fit test about the frame alone
     // A bound on the points may settle it before any hull (the candidates have the same extents).
-    const detail::FrameExtents extents = detail::frameExtents(points, frame);
-    const OrientedBox box = detail::frameBox(extents, frame);
-    if (detail::noRotationFits(extents, usable)) {
+    if (detail::noRotationFits(framed.extents, usable)) {
       search.offer(box);
       return finish();
     }
-    return detail::firstFitAboutFrame(points, frame, usable, options.angleSamples, box);
+    return detail::firstFitAboutFrame(framed, usable, options.angleSamples, box);
   }
   const int samples = std::max(options.angleSamples, 1);
-  search.offer(boxInFrame(points, frame));
-  for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, frame, k, samples, search);
+  search.offer(box);
+  for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(framed, k, samples, search);
   if (options.aboutPrincipalAxes && !search.done()) {
-    const Eigen::Matrix3d pca = principalAxes(points);
-    search.offer(boxInFrame(points, pca));
-    for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(points, pca, k, samples, search);
+    const detail::FramedPoints principal = detail::inFrame(points, principalAxes(points));
+    search.offer(detail::frameBox(principal.extents, principal.frame));
+    for (int k = 0; k < 3 && !search.done(); ++k) searchAbout(principal, k, samples, search);
   }
   return finish();
 }

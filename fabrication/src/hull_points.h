@@ -95,16 +95,28 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
 /// @brief The box in @a frame of the points with extents @a e (fabrication::boxInFrame()).
 OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame);
 
+/// @brief Points in a frame (q = frame^T p) with their frameKeys() extents and the first point
+///        at each: one pass, shared by the rotation searches about the frame's three axes.
+struct FramedPoints {
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector3d> q;            ///< the points in the frame, in input order
+  FrameExtents extents;                      ///< the same as frameExtents(points, frame)
+  std::array<std::size_t, 9> low{}, high{};  ///< the first point at extents.lo[j], .hi[j]
+};
+
+/// @brief @a points in @a frame (one pass).
+FramedPoints inFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame);
+
 /// @brief Whether no rotation about an axis of @a frame can fit @a usable, from the extents:
 ///        the bound by which searchBoxes() settles a fit test before any hull. Monotone: true
 ///        for some extents means true for any larger ones.
 bool noRotationFits(const FrameExtents& e, const Eigen::Vector3d& usable);
 
 /// @brief The rest of searchBoxes()'s fit test about the frame's axes (firstFit, not about the
-///        principal axes) once noRotationFits() is false: @a candidates are the points' hull
-///        candidates (hullCandidates(), or all the points when few) and @a box their frameBox().
-BoxSearch firstFitAboutFrame(const std::vector<Eigen::Vector3d>& candidates,
-                             const Eigen::Matrix3d& frame, const Eigen::Vector3d& usable,
+///        principal axes) once noRotationFits() is false: @a candidates are the points (or any
+///        subset with the same hull, such as hullCandidates()) in the frame, and @a box their
+///        frameBox().
+BoxSearch firstFitAboutFrame(const FramedPoints& candidates, const Eigen::Vector3d& usable,
                              int angleSamples, const OrientedBox& box);
 
 }  // namespace polyfab::fabrication::detail

@@ -87,8 +87,8 @@ struct Nodes {
   std::vector<PieceSoup> soups;
   /// Hull candidates of each piece, for the final boxes and poses (their principal axes too).
   std::vector<std::vector<Eigen::Vector3d>> hulls;
-  /// The same less the vertices of flat closed fans (surfaceHullPoints()), for the fit verdicts,
-  /// which see only the hull; and their extremes, for the filter of unions.
+  /// The hull candidates less the vertices of flat closed fans (surfaceHullPoints()), for the
+  /// fit verdicts, which see only the hull; and their extremes, for the boxes of unions.
   std::vector<std::vector<Eigen::Vector3d>> verdictHulls;
   std::vector<detail::HullExtremes> extremes;
   std::vector<FrameMoments> moments;
@@ -221,9 +221,9 @@ class Judge {
       extents.lo.tail(6) = inner.lo.tail(6);
       extents.hi.tail(6) = inner.hi.tail(6);
       if (!detail::noRotationFits(extents, mUsable)) {
-        const std::vector<Eigen::Vector3d> points = candidates(parts);
-        if (!detail::noRotationFits(detail::frameExtents(points, v.frame), mUsable)) {
-          v.search = detail::firstFitAboutFrame(points, v.frame, mUsable,
+        const detail::FramedPoints points = detail::inFrame(candidates(members), v.frame);
+        if (!detail::noRotationFits(points.extents, mUsable)) {
+          v.search = detail::firstFitAboutFrame(points, mUsable,
                                                 std::min(mOptions.boxes.angleSamples, 30), framed);
           v.fits = v.search.fits;
           v.volume = v.search.fitting.volume();
@@ -244,14 +244,18 @@ class Judge {
     std::vector<const detail::HullExtremes*> extremes;
   };
 
-  // The members' hull points as the fit search filters them (searchBoxes(): hullCandidates()
-  // of more than 64), the same points in the same order, without concatenating them first.
-  std::vector<Eigen::Vector3d> candidates(const Parts& parts) const {
+  // The members' hull candidates, for the rotation search. Not filtered again as a union: most
+  // are not the union's, but projecting them all costs less than the 3D filter of the union
+  // (hullCandidates()), which kept about half of them, did.
+  std::vector<Eigen::Vector3d> candidates(const std::vector<int>& members) const {
     std::size_t size = 0;
-    for (const detail::HullExtremes* e : parts.extremes) size += e->size;
-    if (size > 64) return detail::hullCandidates(parts.points, parts.extremes);
+    for (int m : members) size += mNodes.verdictHulls[std::size_t(m)].size();
     std::vector<Eigen::Vector3d> all;
-    for (const auto* p : parts.points) all.insert(all.end(), p->begin(), p->end());
+    all.reserve(size);
+    for (int m : members) {
+      const auto& v = mNodes.verdictHulls[std::size_t(m)];
+      all.insert(all.end(), v.begin(), v.end());
+    }
     return all;
   }
 

@@ -2,7 +2,8 @@
 // Its version for unions of parts (the plan's clusters of pieces) against the filter of their
 // concatenation, its shortcuts against the plain test of every point, and the extents of a union
 // (box and rotation bound) from the parts against those of all the points and of the filtered
-// ones, and the inner bounds on them from the parts' summaries alone.
+// ones, and the inner bounds on them from the parts' summaries alone; the points turned into a
+// frame for the rotation searches, and those searches on all the points and on the filtered ones.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
@@ -130,7 +131,7 @@ std::vector<std::vector<Vector3d>> pieceParts(unsigned seed, double offset) {
 
 TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
   using namespace polyfab::fabrication;
-  std::size_t skipped = 0, total = 0;
+  std::size_t skipped = 0, total = 0, fitting = 0, searched = 0;
   for (unsigned seed = 0; seed < 60; ++seed) {
     const auto parts = pieceParts(seed, seed % 3 == 0 ? 1e4 : -20.0 * seed);
     std::vector<Vector3d> all;
@@ -174,10 +175,38 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
         // The extreme points' extents, from the summaries alone, lie inside.
         const detail::FrameExtents inner = detail::frameExtents(pointers, extremes, axes, 0);
         ASSERT_TRUE((a.lo <= inner.lo).all() && (inner.hi <= a.hi).all()) << seed;
+        // The points turned into the frame once for the rotation searches: the same extents,
+        // and the first point at each.
+        const detail::FramedPoints framed = detail::inFrame(concatenation, axes);
+        ASSERT_TRUE((framed.extents.lo == a.lo).all() && (framed.extents.hi == a.hi).all());
+        for (int j = 0; j < 9; ++j) {
+          const auto key = [&](std::size_t i) { return detail::frameKeys(framed.q[i])[j]; };
+          std::size_t low = 0, high = 0;
+          for (std::size_t i = 1; i < concatenation.size(); ++i) {
+            if (key(i) < key(low)) low = i;
+            if (key(i) > key(high)) high = i;
+          }
+          ASSERT_EQ(framed.low[std::size_t(j)], low) << seed << " key " << j;
+          ASSERT_EQ(framed.high[std::size_t(j)], high) << seed << " key " << j;
+        }
+        // The fit test about the frame sees the hull only: all the points or the filtered ones
+        // give the same verdict and box (a usable box a little smaller than the union's box, or
+        // as large, so that some unions fit and some do not).
+        const Vector3d usable = box.size() * (0.9 + 0.05 * double(count % 4));
+        const detail::FramedPoints filtered = detail::inFrame(expected, axes);
+        const BoxSearch s1 = detail::firstFitAboutFrame(framed, usable, 30, box);
+        const BoxSearch s2 = detail::firstFitAboutFrame(filtered, usable, 30, box);
+        ASSERT_EQ(s1.fits, s2.fits) << seed << " " << angle;
+        ASSERT_EQ(s1.fitting.lo, s2.fitting.lo) << seed << " " << angle;
+        ASSERT_EQ(s1.fitting.hi, s2.fitting.hi) << seed << " " << angle;
+        fitting += s1.fits;
+        searched += 1;
       }
     }
   }
   EXPECT_GT(skipped, total / 4) << "the unions' filter dropped almost nothing: a weak test";
+  EXPECT_GT(fitting, searched / 5) << "too few unions fit: a weak test";
+  EXPECT_LT(fitting, searched * 4 / 5) << "too many unions fit: a weak test";
 }
 
 }  // namespace
