@@ -196,17 +196,68 @@ struct Search {
   }
 };
 
+// Whether no rectangle with sides at most @a a and @a b, turned by any angle, holds points
+// whose extents along the directions at 0, 45, 90 and 135 degrees are @a extents. A rectangle
+// with sides w along theta and h across contains the points only if it is as wide as they are
+// along every direction phi: w |cos(phi - theta)| + h |sin(phi - theta)| >= extent(phi), so
+// a |cos| + b |sin| must be too. Over psi = phi - theta in [0, pi / 2] that is r cos(psi - alpha)
+// (r = hypot(a, b), alpha = atan2(b, a)), at least the extent on an interval about alpha, and
+// mirrored about pi / 2 on the other half turn: each direction allows a union of two intervals
+// of theta (mod pi), and a turn fits only where all four allow it, so at an end of one of them.
+// The intervals are widened far above the rounding of these angles; the caller's sides carry
+// the fit test's slack.
+bool noTurnFits(double a, double b, const std::array<double, 4>& extents) {
+  const double r = std::hypot(a, b), alpha = std::atan2(b, a), least = std::min(a, b);
+  constexpr double kWiden = 1e-9, kTest = 2e-9;
+  std::array<double, 4> low{}, high{};  // the interval of psi in [0, pi / 2] per direction
+  std::array<bool, 4> any{};            // false: every turn is wide enough along it
+  int bounded = 0;
+  for (int j = 0; j < 4; ++j) {
+    if (extents[std::size_t(j)] <= least) continue;
+    if (extents[std::size_t(j)] > r) return true;
+    const double delta = std::acos(extents[std::size_t(j)] / r) + kWiden;
+    low[std::size_t(j)] = std::max(alpha - delta, 0.0);
+    high[std::size_t(j)] = std::min(alpha + delta, M_PI / 2);
+    any[std::size_t(j)] = true;
+    ++bounded;
+  }
+  if (bounded == 0) return false;
+  // psi = (phi - theta) mod pi in [low, high] or pi - psi in it.
+  const auto allows = [&](int j, double theta) {
+    double psi = std::fmod(M_PI / 4 * j - theta, M_PI);
+    if (psi < 0) psi += M_PI;
+    const auto in = [&](double x) {
+      return x >= low[std::size_t(j)] - kTest && x <= high[std::size_t(j)] + kTest;
+    };
+    return in(psi) || in(M_PI - psi);
+  };
+  for (int j = 0; j < 4; ++j) {
+    if (!any[std::size_t(j)]) continue;
+    const double phi = M_PI / 4 * j;
+    // The ends of its intervals of theta: phi - psi and phi - (pi - psi) at psi = low, high.
+    for (const double psi : {low[std::size_t(j)], high[std::size_t(j)]})
+      for (const double theta : {phi - psi, phi - M_PI + psi}) {
+        bool all = true;
+        for (int i = 0; i < 4 && all; ++i) all = !any[std::size_t(i)] || allows(i, theta);
+        if (all) return false;
+      }
+  }
+  return true;
+}
+
 // Whether no box with one side @a height along the rotation axis can fit @a usable, whatever its
-// turn: that side must fit the largest usable side, and the rectangle, whose diagonal is at least
-// the points' extent along any direction (@a extents: along u, v, u + v and u - v, the last two
-// sqrt(2) too long), must fit two usable sides, so its diagonal at most the two largest ones'.
+// turn: that side must fit one usable side, and the rectangle across it, turned, must hold the
+// points' extents along u, v, u + v and u - v (@a extents, the last two sqrt(2) too long) with
+// the other two usable sides (noTurnFits()). The sides carry twice the fit test's slack.
 bool cannotFitAbout(double height, const Eigen::Array4d& extents, const Eigen::Vector3d& usable) {
-  Eigen::Vector3d sorted = usable;
-  std::sort(sorted.data(), sorted.data() + 3);
-  const double slack = 1 + 1e-9;
-  const double diagonal =
-      std::max({extents[0], extents[1], extents[2] / std::sqrt(2.0), extents[3] / std::sqrt(2.0)});
-  return height > sorted[2] * slack || diagonal > std::hypot(sorted[1], sorted[2]) * slack;
+  const double slack = 2e-9 * usable.maxCoeff();
+  const std::array<double, 4> widths{extents[0], extents[2] / std::sqrt(2.0), extents[1],
+                                     extents[3] / std::sqrt(2.0)};  // at 0, 45, 90, 135 degrees
+  for (int h = 0; h < 3; ++h)
+    if (height <= usable[h] + slack &&
+        !noTurnFits(usable[(h + 1) % 3] + slack, usable[(h + 2) % 3] + slack, widths))
+      return false;
+  return true;
 }
 
 // Rectangles about axis k of the points' frame: hull edge directions and even samples.
@@ -264,25 +315,33 @@ void searchAbout(const detail::FramedPoints& f, int k, int samples, Search& sear
 
 namespace detail {
 
-FramedPoints inFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame) {
+FramedPoints inFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                     const Eigen::Matrix3d& frame) {
   FramedPoints f;
   f.frame = frame;
-  f.q.reserve(points.size());
-  for (const auto& p : points) {
-    const std::size_t i = f.q.size();
-    const FrameKeys keys = frameKeys(f.q.emplace_back(frame.transpose() * p));
-    for (int j = 0; j < 9; ++j) {  // first on ties
-      if (!(keys[j] >= f.extents.lo[j])) {
-        f.extents.lo[j] = keys[j];
-        f.low[std::size_t(j)] = i;
-      }
-      if (!(keys[j] <= f.extents.hi[j])) {
-        f.extents.hi[j] = keys[j];
-        f.high[std::size_t(j)] = i;
+  std::size_t size = 0;
+  for (const auto* part : parts) size += part->size();
+  f.q.reserve(size);
+  for (const auto* part : parts)
+    for (const auto& p : *part) {
+      const std::size_t i = f.q.size();
+      const FrameKeys keys = frameKeys(f.q.emplace_back(frame.transpose() * p));
+      for (int j = 0; j < 9; ++j) {  // first on ties
+        if (!(keys[j] >= f.extents.lo[j])) {
+          f.extents.lo[j] = keys[j];
+          f.low[std::size_t(j)] = i;
+        }
+        if (!(keys[j] <= f.extents.hi[j])) {
+          f.extents.hi[j] = keys[j];
+          f.high[std::size_t(j)] = i;
+        }
       }
     }
-  }
   return f;
+}
+
+FramedPoints inFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame) {
+  return inFrame(std::vector<const std::vector<Eigen::Vector3d>*>{&points}, frame);
 }
 
 bool noRotationFits(const FrameExtents& x, const Eigen::Vector3d& usable) {

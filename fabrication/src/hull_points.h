@@ -107,6 +107,10 @@ struct FramedPoints {
 /// @brief @a points in @a frame (one pass).
 FramedPoints inFrame(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& frame);
 
+/// @brief inFrame() of the concatenation of @a parts, without concatenating them.
+FramedPoints inFrame(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                     const Eigen::Matrix3d& frame);
+
 /// @brief Whether no rotation about an axis of @a frame can fit @a usable, from the extents:
 ///        the bound by which searchBoxes() settles a fit test before any hull. Monotone: true
 ///        for some extents means true for any larger ones.

@@ -221,7 +221,9 @@ class Judge {
       extents.lo.tail(6) = inner.lo.tail(6);
       extents.hi.tail(6) = inner.hi.tail(6);
       if (!detail::noRotationFits(extents, mUsable)) {
-        const detail::FramedPoints points = detail::inFrame(candidates(members), v.frame);
+        // The members' hull candidates as they are: most are not the union's, but projecting
+        // them all costs less than the 3D filter of the union (hullCandidates()) did.
+        const detail::FramedPoints points = detail::inFrame(parts.points, v.frame);
         if (!detail::noRotationFits(points.extents, mUsable)) {
           v.search = detail::firstFitAboutFrame(points, mUsable,
                                                 std::min(mOptions.boxes.angleSamples, 30), framed);
@@ -243,21 +245,6 @@ class Judge {
     std::vector<const std::vector<Eigen::Vector3d>*> points;
     std::vector<const detail::HullExtremes*> extremes;
   };
-
-  // The members' hull candidates, for the rotation search. Not filtered again as a union: most
-  // are not the union's, but projecting them all costs less than the 3D filter of the union
-  // (hullCandidates()), which kept about half of them, did.
-  std::vector<Eigen::Vector3d> candidates(const std::vector<int>& members) const {
-    std::size_t size = 0;
-    for (int m : members) size += mNodes.verdictHulls[std::size_t(m)].size();
-    std::vector<Eigen::Vector3d> all;
-    all.reserve(size);
-    for (int m : members) {
-      const auto& v = mNodes.verdictHulls[std::size_t(m)];
-      all.insert(all.end(), v.begin(), v.end());
-    }
-    return all;
-  }
 
   std::vector<int> cuboidsOf(const std::vector<int>& members) const {
     std::vector<int> out;

@@ -3,7 +3,8 @@
 // concatenation, its shortcuts against the plain test of every point, and the extents of a union
 // (box and rotation bound) from the parts against those of all the points and of the filtered
 // ones, and the inner bounds on them from the parts' summaries alone; the points turned into a
-// frame for the rotation searches, and those searches on all the points and on the filtered ones.
+// frame for the rotation searches (from the parts too), and those searches on all the points and
+// on the filtered ones; the rotation bound that settles most fit tests, against a sweep of turns.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
@@ -179,6 +180,11 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
         // and the first point at each.
         const detail::FramedPoints framed = detail::inFrame(concatenation, axes);
         ASSERT_TRUE((framed.extents.lo == a.lo).all() && (framed.extents.hi == a.hi).all());
+        const detail::FramedPoints fromParts = detail::inFrame(pointers, axes);
+        ASSERT_EQ(fromParts.q, framed.q) << seed;
+        ASSERT_TRUE((fromParts.extents.lo == a.lo).all() && (fromParts.extents.hi == a.hi).all());
+        ASSERT_EQ(fromParts.low, framed.low) << seed;
+        ASSERT_EQ(fromParts.high, framed.high) << seed;
         for (int j = 0; j < 9; ++j) {
           const auto key = [&](std::size_t i) { return detail::frameKeys(framed.q[i])[j]; };
           std::size_t low = 0, high = 0;
@@ -207,6 +213,62 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
   EXPECT_GT(skipped, total / 4) << "the unions' filter dropped almost nothing: a weak test";
   EXPECT_GT(fitting, searched / 5) << "too few unions fit: a weak test";
   EXPECT_LT(fitting, searched * 4 / 5) << "too many unions fit: a weak test";
+}
+
+// Whether a box turned about axis k of the identity frame by one of @a samples even angles fits
+// @a usable: every point's extent along the turned sides, by brute force.
+bool someTurnFits(const std::vector<Vector3d>& points, int k, const Vector3d& usable, int samples) {
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  for (int s = 0; s < samples; ++s) {
+    const double t = M_PI * s / samples, c = std::cos(t), n = std::sin(t);
+    Vector3d lo = Vector3d::Constant(INFINITY), hi = -lo;
+    for (const auto& p : points) {
+      const Vector3d q(c * p[a] + n * p[b], -n * p[a] + c * p[b], p[k]);
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    if (polyfab::fabrication::fitsIn(hi - lo, usable)) return true;
+  }
+  return false;
+}
+
+// The rotation bound that settles most fit tests before any hull: it never refuses a set that
+// some turn about an axis fits (a brute-force sweep of turns), and it is tighter than the
+// rectangle's diagonal alone: a round section of diameter d fits no square of side s below d,
+// and the four directions it reads refuse every d above 1.307 s (the diagonal only above 1.414 s).
+TEST(RotationBound, NeverRefusesAFittingTurnAndRefusesRoundSections) {
+  using namespace polyfab::fabrication;
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  std::size_t refused = 0;
+  for (unsigned seed = 0; seed < 300; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> u(0.3, 1.6);
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(u(rng) * 2, Vector3d(g(rng), g(rng), g(rng)).normalized())
+            .toRotationMatrix();
+    const Vector3d scale(u(rng) * 3, u(rng) * 2, u(rng));
+    std::vector<Vector3d> points(40);
+    for (auto& p : points) p = turn * Vector3d(g(rng), g(rng), g(rng)).cwiseProduct(scale);
+    const detail::FrameExtents e = detail::inFrame(points, identity).extents;
+    const Vector3d size = e.hi.head<3>() - e.lo.head<3>();
+    const Vector3d usable = Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(size) * 1.1;
+    if (!detail::noRotationFits(e, usable)) continue;
+    ++refused;
+    for (int k = 0; k < 3; ++k) ASSERT_FALSE(someTurnFits(points, k, usable, 3600)) << seed;
+  }
+  EXPECT_GT(refused, 30u) << "the bound refused almost nothing: a weak test";
+  // Points around a circle of diameter 1 in (x, y), a long axis along z.
+  std::vector<Vector3d> round;
+  for (int i = 0; i < 720; ++i) {
+    const double t = 2 * M_PI * i / 720;
+    round.emplace_back(0.5 * std::cos(t), 0.5 * std::sin(t), i % 2 ? 0.0 : 10.0);
+  }
+  const detail::FrameExtents e = detail::inFrame(round, identity).extents;
+  EXPECT_TRUE(detail::noRotationFits(e, Vector3d(1 / 1.32, 1 / 1.32, 20)));
+  EXPECT_FALSE(detail::noRotationFits(e, Vector3d(1 / 1.30, 1 / 1.30, 20)));
+  EXPECT_FALSE(someTurnFits(round, 2, Vector3d(1 / 1.30, 1 / 1.30, 20), 3600));
+  EXPECT_TRUE(someTurnFits(round, 2, Vector3d(1, 1, 20), 3600));
 }
 
 }  // namespace
