@@ -41,7 +41,10 @@ class Welder {
 
  private:
   static bool same(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+    std::uint64_t x[3], y[3];  // word by word: a call of memcmp cost more than the test
+    std::memcpy(x, a.data(), sizeof x);
+    std::memcpy(y, b.data(), sizeof y);
+    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
   }
   static std::size_t hash(const Eigen::Vector3d& p) {
     std::uint64_t bits[3];
@@ -63,22 +66,89 @@ class Welder {
   std::vector<int> mSlots;
 };
 
-float loadFloat(const char* p) {
-  std::uint32_t bits;
-  std::memcpy(&bits, p, 4);
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
-  bits = __builtin_bswap32(bits);
-#endif
-  float value;
-  std::memcpy(&value, &bits, 4);
-  return value;
-}
+/// The Welder of binary corners, keyed by their floats' bits (-0 as +0; float to double is
+/// exact, so the same vertices in the same order): a slot holds its key beside its vertex, so
+/// a lookup reads one slot instead of a slot and the vertex it names.
+class FloatWelder {
+ public:
+  using Key = std::array<std::uint32_t, 3>;
+  explicit FloatWelder(std::size_t triangles) {
+    std::size_t slots = 1024;
+    while (slots < std::min<std::size_t>(triangles, std::size_t(1) << 26)) slots *= 2;
+    mSlots.assign(slots, Slot{});
+  }
+  int add(const Key& key, std::vector<Eigen::Vector3d>& points) {
+    const std::size_t h = hash(key);
+    // Neighbouring triangles of a file share corners: the recent ones are looked up in a
+    // small table that stays in the first-level cache before the large one (a cache miss).
+    Slot& recent = mRecent[h & (kRecent - 1)];
+    if (recent.vertex >= 0 && same(recent.key, key)) return recent.vertex;
+    if (2 * (points.size() + 1) > mSlots.size()) grow();
+    const std::size_t mask = mSlots.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      Slot& slot = mSlots[i];
+      if (slot.vertex < 0) {
+        slot = {key, int(points.size())};
+        points.emplace_back(value(key[0]), value(key[1]), value(key[2]));
+        recent = slot;
+        return slot.vertex;
+      }
+      if (same(slot.key, key)) {
+        recent = slot;
+        return slot.vertex;
+      }
+    }
+  }
+  static float value(std::uint32_t bits) {
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+  }
 
-Eigen::Vector3d corner(std::string_view data, std::uint64_t t, int k) {
-  const char* record = data.data() + 84 + 50 * t + 12;  // after the facet normal
-  Eigen::Vector3d p;
-  for (int axis = 0; axis < 3; ++axis) p[axis] = loadFloat(record + 12 * k + 4 * axis);
-  return p;
+ private:
+  struct Slot {
+    Key key{};
+    int vertex = -1;
+  };
+  static constexpr std::size_t kRecent = 1024;
+  // Word by word: std::array's == called memcmp here, 30% of the read.
+  static bool same(const Key& a, const Key& b) {
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  }
+  static std::size_t hash(const Key& k) {
+    std::uint64_t h = (std::uint64_t(k[0]) << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ (h >> 29) ^ k[2]) * 0xBF58476D1CE4E5B9ull;
+    return std::size_t(h ^ (h >> 32));
+  }
+  void grow() {
+    std::vector<Slot> old(mSlots.size() * 2);
+    old.swap(mSlots);
+    const std::size_t mask = mSlots.size() - 1;
+    for (const Slot& slot : old) {
+      if (slot.vertex < 0) continue;
+      std::size_t i = hash(slot.key) & mask;
+      while (mSlots[i].vertex >= 0) i = (i + 1) & mask;
+      mSlots[i] = slot;
+    }
+  }
+  std::vector<Slot> mSlots;
+  std::array<Slot, kRecent> mRecent{};
+};
+
+// The key of corner k of triangle t (FloatWelder), or false if a coordinate is not finite.
+bool corner(std::string_view data, std::uint64_t t, int k, FloatWelder::Key& key) {
+  const char* record = data.data() + 84 + 50 * t + 12 + 12 * k;  // after the facet normal
+  bool finite = true;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::uint32_t bits;
+    std::memcpy(&bits, record + 4 * axis, 4);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    bits = __builtin_bswap32(bits);
+#endif
+    finite = finite && (bits & 0x7f800000u) != 0x7f800000u;
+    key[std::size_t(axis)] = (bits & 0x7fffffffu) == 0 ? 0 : bits;  // -0 as +0
+  }
+  return finite;
 }
 
 [[noreturn]] void nonFinite(const std::string& file, std::uint64_t t, std::uint64_t k) {
@@ -91,14 +161,14 @@ Eigen::Vector3d corner(std::string_view data, std::uint64_t t, int k) {
 /// One pass: every corner welded in file order.
 Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::uint64_t count) {
   Mesh mesh;
-  Welder welder(count);
+  FloatWelder welder(count);
   mesh.faces.reserve(count);
+  FloatWelder::Key key;
   for (std::uint64_t t = 0; t < count; ++t) {
     std::array<int, 3> face;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d p = corner(data, t, k);
-      if (!p.allFinite()) nonFinite(file, t, std::uint64_t(k));
-      face[std::size_t(k)] = welder.add(p, mesh);
+      if (!corner(data, t, k, key)) nonFinite(file, t, std::uint64_t(k));
+      face[std::size_t(k)] = welder.add(key, mesh.points);
     }
     mesh.faces.push_back(face);
   }
@@ -111,44 +181,51 @@ Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::ui
 // first use; then the blocks' vertices welded into the mesh in block order, which numbers every
 // vertex as one pass over the file does (a vertex is first used in the first block that uses
 // it, in that block's order); then the faces renumbered on any thread. On one thread (or one
-// block) the one pass, which is quicker alone.
+// block) the one pass, which is quicker alone; readStl() takes it on two threads too: the
+// serial weld of the blocks' vertices misses the cache about as often as the whole one pass
+// does (its small table of recent corners catches the rest), so two threads were slower
+// (bench_io read/stl/1024: 1.2-1.3 GB/s in blocks, 1.6-1.7 GB/s in one pass).
 Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t count,
                    bool inBlocks) {
   constexpr std::uint64_t kBlock = std::uint64_t(1) << 15;
   if (!inBlocks) return readBinaryInOnePass(data, file, count);
   constexpr std::uint64_t kNone = ~std::uint64_t(0);
   struct Block {
-    Mesh vertices;              ///< its own, in order of first use
-    std::vector<int> corners;   ///< 3 per triangle, into vertices
-    std::uint64_t bad = kNone;  ///< its first non-finite corner: triangle * 3 + corner
+    std::vector<Eigen::Vector3d> vertices;  ///< its own, in order of first use
+    std::vector<FloatWelder::Key> keys;     ///< of each vertex
+    std::vector<int> corners;               ///< 3 per triangle, into vertices
+    std::uint64_t bad = kNone;              ///< its first non-finite corner: triangle * 3 + corner
   };
   std::vector<Block> blocks(std::size_t((count + kBlock - 1) / kBlock));
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     Block& block = blocks[b];
     const std::uint64_t first = b * kBlock, last = std::min(count, first + kBlock);
-    Welder welder(last - first);
+    FloatWelder welder(last - first);
     block.corners.reserve(3 * (last - first));
+    FloatWelder::Key key;
     for (std::uint64_t t = first; t < last; ++t) {
       for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = corner(data, t, k);
-        if (!p.allFinite()) {
+        if (!corner(data, t, k, key)) {
           block.bad = 3 * t + std::uint64_t(k);
           return;
         }
-        block.corners.push_back(welder.add(p, block.vertices));
+        const int v = welder.add(key, block.vertices);
+        if (std::size_t(v) == block.keys.size()) block.keys.push_back(key);
+        block.corners.push_back(v);
       }
     }
   });
   for (const Block& block : blocks)
     if (block.bad != kNone) nonFinite(file, block.bad / 3, block.bad % 3);
   Mesh mesh;
-  Welder welder(count);
+  FloatWelder welder(count);
   std::vector<std::vector<int>> global(blocks.size());  // per block: its vertex -> the mesh's
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    global[b].reserve(blocks[b].vertices.points.size());
-    for (const Eigen::Vector3d& p : blocks[b].vertices.points)
-      global[b].push_back(welder.add(p, mesh));
-    blocks[b].vertices.points = {};
+    global[b].reserve(blocks[b].keys.size());
+    for (const FloatWelder::Key& key : blocks[b].keys)
+      global[b].push_back(welder.add(key, mesh.points));
+    blocks[b].vertices = {};
+    blocks[b].keys = {};
   }
   mesh.faces.assignUniform(count, 3);
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
@@ -168,7 +245,7 @@ Mesh readBinary(std::string_view data, const std::string& file, std::uint64_t co
   const std::size_t threads =
       std::min(std::size_t(tbb::this_task_arena::max_concurrency()),
                tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  return readBinaryStl(data, file, count, threads > 1);
+  return readBinaryStl(data, file, count, threads > 2);
 }
 
 void expectWord(Scanner& s, std::string_view word) {
