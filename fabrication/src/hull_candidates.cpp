@@ -385,10 +385,7 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
     }
   }
   if (keys == 0) return in.seeds;
-  if (keys <= 3) {  // the other keys are not known
-    e.lo.tail(9 - keys).setConstant(INFINITY);
-    e.hi.tail(9 - keys).setConstant(-INFINITY);
-  } else if (keys < 9) {  // only the first keys are the points'
+  if (keys < 9) {  // only the first keys are the points': the others are the seeds'
     e.lo.tail(9 - keys) = in.seeds.lo.tail(9 - keys);
     e.hi.tail(9 - keys) = in.seeds.hi.tail(9 - keys);
   }

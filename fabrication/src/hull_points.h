@@ -84,10 +84,9 @@ FrameExtents frameExtents(const std::vector<Eigen::Vector3d>& points, const Eige
 /// @brief frameExtents() of the concatenation of @a parts, the same to the bit on the first
 ///        @a keys keys (3: the box), without reading every point: a run of points whose box maps
 ///        inside the extents found so far (seeded by the parts' extreme points; for keys 1 to 3
-///        by the union's extreme points only) by a margin above rounding is skipped. With keys 1
-///        to 3 the other keys are left empty; with 4 to 8 they are only the extents of the
-///        parts' extreme points (inside the true ones), as all of them are with @a keys 0, from
-///        the summaries alone.
+///        by the union's extreme points only) by a margin above rounding is skipped. The other
+///        keys are only the extents of those seeds (inside the true ones), as all of them are
+///        with @a keys 0, from the summaries alone.
 FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
                           const std::vector<const HullExtremes*>& extremes,
                           const Eigen::Matrix3d& frame, int keys = 9);

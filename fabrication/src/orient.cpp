@@ -1,6 +1,5 @@
 #include <polyfab/fabrication/fit.h>
 #include <polyfab/fabrication/orient.h>
-
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>

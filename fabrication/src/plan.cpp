@@ -213,13 +213,10 @@ class Judge {
         return mInterlocked.emplace(members, v).first->second;
       }
       // searchBoxes()'s fit test about the lattice frame's axes, 3 degree steps, settled first by
-      // its rotation bound where it can be: on the box and the extents of the members' extreme
-      // points (inside the true ones, and the bound is monotone in them), then on those of the
-      // hull candidates (the same as all the points').
-      const detail::FrameExtents inner =
-          detail::frameExtents(parts.points, parts.extremes, v.frame, 0);
-      extents.lo.tail(6) = inner.lo.tail(6);
-      extents.hi.tail(6) = inner.hi.tail(6);
+      // its rotation bound where it can be: on the box and the other keys' extents of the union's
+      // extreme points (inside the true ones, and the bound is monotone in them; those of every
+      // member's extreme points cost a third of the pass below on fandisk and spared it in 43 of
+      // 490 tests), then on those of the hull candidates (the same as all the points').
       if (!detail::noRotationFits(extents, mUsable)) {
         // The members' hull candidates as they are: most are not the union's, but projecting
         // them all costs less than the 3D filter of the union (hullCandidates()) did.
