@@ -392,6 +392,12 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
   return e;
 }
 
+FrameExtents seedExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                         const std::vector<const HullExtremes*>& extremes,
+                         const Eigen::Matrix3d& frame) {
+  return PartsInFrame(parts, extremes, frame, true).seeds;
+}
+
 OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame) {
   OrientedBox box;
   box.axes = frame;

@@ -91,6 +91,12 @@ FrameExtents frameExtents(const std::vector<const std::vector<Eigen::Vector3d>*>
                           const std::vector<const HullExtremes*>& extremes,
                           const Eigen::Matrix3d& frame, int keys = 9);
 
+/// @brief The frame extents of the union's extreme points (the parts' along the 14 directions
+///        that are extreme over all parts): inside those of all the points, from the summaries.
+FrameExtents seedExtents(const std::vector<const std::vector<Eigen::Vector3d>*>& parts,
+                         const std::vector<const HullExtremes*>& extremes,
+                         const Eigen::Matrix3d& frame);
+
 /// @brief The box in @a frame of the points with extents @a e (fabrication::boxInFrame()).
 OrientedBox frameBox(const FrameExtents& e, const Eigen::Matrix3d& frame);
 

@@ -185,27 +185,43 @@ class Judge {
     }
     Verdict v;
     v.frame = moments.frame();
-    // The members' box to the bit, without reading most of their points (the other keys are
-    // those of their extreme points).
-    detail::FrameExtents extents = detail::frameExtents(parts.points, parts.extremes, v.frame, 3);
-    const OrientedBox framed = detail::frameBox(extents, v.frame);
-    v.thickness = framed.size().minCoeff();
-    v.sliver = v.thickness < mOptions.minThickness;
-    v.search.smallest = v.search.fitting = framed;
-    v.volume = framed.volume();
     // A free merge's interlock test, computed once (the acceptOnly test needs it first).
     std::optional<std::uint8_t> free;
     const auto freeDirections = [&] {
       if (!free) free = mRemovability.freeDirections(cuboidsOf(members));
       return *free;
     };
+    const auto interlocked = [&] {
+      return acceptOnly && mOptions.merge == MergeMode::Free && members.size() > 1 &&
+             freeDirections() == 0;
+    };
+    // The members' box to the bit: from the pass of the turned search below when the union
+    // surely needs one (the box of its extreme points does not fit the lattice frame, and their
+    // extents leave a turn possible), else from a pass over the runs of points that may reach
+    // beyond those extreme points. The same box either way.
+    const detail::FrameExtents seeds = detail::seedExtents(parts.points, parts.extremes, v.frame);
+    std::optional<detail::FramedPoints> turned;
+    detail::FrameExtents extents;
+    if (!fitsIn(detail::frameBox(seeds, v.frame).size(), mUsable) && volume <= mUsable.prod() &&
+        !interlocked() && !detail::noRotationFits(seeds, mUsable)) {
+      // The members' hull candidates as they are: most are not the union's, but projecting
+      // them all costs less than the 3D filter of the union (hullCandidates()) did.
+      turned = detail::inFrame(parts.points, v.frame);
+      extents = turned->extents;
+    } else {
+      extents = detail::frameExtents(parts.points, parts.extremes, v.frame, 3);
+    }
+    const OrientedBox framed = detail::frameBox(extents, v.frame);
+    v.thickness = framed.size().minCoeff();
+    v.sliver = v.thickness < mOptions.minThickness;
+    v.search.smallest = v.search.fitting = framed;
+    v.volume = framed.volume();
     std::array<int, 3> permutation;
     if (fitsIn(framed.size(), mUsable, &permutation)) {  // the lattice frame fits: done
       v.search.fits = v.fits = true;
       v.search.permutation = permutation;
     } else if (volume <= mUsable.prod()) {  // else it cannot fit: skip the search
-      if (acceptOnly && mOptions.merge == MergeMode::Free && members.size() > 1 &&
-          freeDirections() == 0) {
+      if (interlocked()) {
         v.fits = true;  // not known: the merge refuses it anyway
         v.freeDirections = 0;
         v.box = mOptions.merge == MergeMode::Box && isLatticeBox(members);
@@ -218,11 +234,9 @@ class Judge {
       // member's extreme points cost a third of the pass below on fandisk and spared it in 43 of
       // 490 tests), then on those of the hull candidates (the same as all the points').
       if (!detail::noRotationFits(extents, mUsable)) {
-        // The members' hull candidates as they are: most are not the union's, but projecting
-        // them all costs less than the 3D filter of the union (hullCandidates()) did.
-        const detail::FramedPoints points = detail::inFrame(parts.points, v.frame);
-        if (!detail::noRotationFits(points.extents, mUsable)) {
-          v.search = detail::firstFitAboutFrame(points, mUsable,
+        if (!turned) turned = detail::inFrame(parts.points, v.frame);
+        if (!detail::noRotationFits(turned->extents, mUsable)) {
+          v.search = detail::firstFitAboutFrame(*turned, mUsable,
                                                 std::min(mOptions.boxes.angleSamples, 30), framed);
           v.fits = v.search.fits;
           v.volume = v.search.fitting.volume();
