@@ -173,6 +173,13 @@ TEST(HullCandidates, UnionOfPartsIsTheFilterOfTheirConcatenation) {
         const detail::FrameExtents three = detail::frameExtents(pointers, extremes, axes, 3);
         ASSERT_EQ(detail::frameBox(three, axes).lo, box.lo);
         ASSERT_EQ(detail::frameBox(three, axes).hi, box.hi);
+        // Its other keys, and all those of the union's extreme points, lie inside (the rotation
+        // bound reads them).
+        ASSERT_TRUE((a.lo <= three.lo).all() && (three.hi <= a.hi).all()) << seed;
+        const detail::FrameExtents seeds = detail::seedExtents(pointers, extremes, axes);
+        ASSERT_TRUE((a.lo <= seeds.lo).all() && (seeds.hi <= a.hi).all()) << seed;
+        ASSERT_TRUE((seeds.lo.tail(6) == three.lo.tail(6)).all()) << seed;
+        ASSERT_TRUE((seeds.hi.tail(6) == three.hi.tail(6)).all()) << seed;
         // The extreme points' extents, from the summaries alone, lie inside.
         const detail::FrameExtents inner = detail::frameExtents(pointers, extremes, axes, 0);
         ASSERT_TRUE((a.lo <= inner.lo).all() && (inner.hi <= a.hi).all()) << seed;
