@@ -211,7 +211,6 @@ bool noTurnFits(double a, double b, const std::array<double, 4>& extents) {
   constexpr double kWiden = 1e-9, kTest = 2e-9;
   std::array<double, 4> low{}, high{};  // the interval of psi in [0, pi / 2] per direction
   std::array<bool, 4> any{};            // false: every turn is wide enough along it
-  int bounded = 0;
   for (int j = 0; j < 4; ++j) {
     if (extents[std::size_t(j)] <= least) continue;
     if (extents[std::size_t(j)] > r) return true;
@@ -219,9 +218,8 @@ bool noTurnFits(double a, double b, const std::array<double, 4>& extents) {
     low[std::size_t(j)] = std::max(alpha - delta, 0.0);
     high[std::size_t(j)] = std::min(alpha + delta, M_PI / 2);
     any[std::size_t(j)] = true;
-    ++bounded;
   }
-  if (bounded == 0) return false;
+  if (std::none_of(any.begin(), any.end(), [](bool b) { return b; })) return false;
   // psi = (phi - theta) mod pi in [low, high] or pi - psi in it.
   const auto allows = [&](int j, double theta) {
     double psi = std::fmod(M_PI / 4 * j - theta, M_PI);

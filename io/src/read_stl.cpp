@@ -68,7 +68,8 @@ class Welder {
 
 /// The Welder of binary corners, keyed by their floats' bits (-0 as +0; float to double is
 /// exact, so the same vertices in the same order): a slot holds its key beside its vertex, so
-/// a lookup reads one slot instead of a slot and the vertex it names.
+/// a lookup reads one slot instead of a slot and the vertex it names. The caller keeps the
+/// vertices (points or keys): add() numbers a new one @a count, the number it has so far.
 class FloatWelder {
  public:
   using Key = std::array<std::uint32_t, 3>;
@@ -77,19 +78,18 @@ class FloatWelder {
     while (slots < std::min<std::size_t>(triangles, std::size_t(1) << 26)) slots *= 2;
     mSlots.assign(slots, Slot{});
   }
-  int add(const Key& key, std::vector<Eigen::Vector3d>& points) {
+  int add(const Key& key, std::size_t count) {
     const std::size_t h = hash(key);
     // Neighbouring triangles of a file share corners: the recent ones are looked up in a
     // small table that stays in the first-level cache before the large one (a cache miss).
     Slot& recent = mRecent[h & (kRecent - 1)];
     if (recent.vertex >= 0 && same(recent.key, key)) return recent.vertex;
-    if (2 * (points.size() + 1) > mSlots.size()) grow();
+    if (2 * (count + 1) > mSlots.size()) grow();
     const std::size_t mask = mSlots.size() - 1;
     for (std::size_t i = h & mask;; i = (i + 1) & mask) {
       Slot& slot = mSlots[i];
       if (slot.vertex < 0) {
-        slot = {key, int(points.size())};
-        points.emplace_back(value(key[0]), value(key[1]), value(key[2]));
+        slot = {key, int(count)};
         recent = slot;
         return slot.vertex;
       }
@@ -99,10 +99,11 @@ class FloatWelder {
       }
     }
   }
-  static float value(std::uint32_t bits) {
-    float f;
-    std::memcpy(&f, &bits, 4);
-    return f;
+  /// The point of @a key.
+  static Eigen::Vector3d point(const Key& key) {
+    std::array<float, 3> f;
+    std::memcpy(f.data(), key.data(), sizeof f);
+    return Eigen::Vector3d(f[0], f[1], f[2]);
   }
 
  private:
@@ -168,7 +169,9 @@ Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::ui
     std::array<int, 3> face;
     for (int k = 0; k < 3; ++k) {
       if (!corner(data, t, k, key)) nonFinite(file, t, std::uint64_t(k));
-      face[std::size_t(k)] = welder.add(key, mesh.points);
+      const int v = welder.add(key, mesh.points.size());
+      if (std::size_t(v) == mesh.points.size()) mesh.points.push_back(FloatWelder::point(key));
+      face[std::size_t(k)] = v;
     }
     mesh.faces.push_back(face);
   }
@@ -191,10 +194,9 @@ Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t
   if (!inBlocks) return readBinaryInOnePass(data, file, count);
   constexpr std::uint64_t kNone = ~std::uint64_t(0);
   struct Block {
-    std::vector<Eigen::Vector3d> vertices;  ///< its own, in order of first use
-    std::vector<FloatWelder::Key> keys;     ///< of each vertex
-    std::vector<int> corners;               ///< 3 per triangle, into vertices
-    std::uint64_t bad = kNone;              ///< its first non-finite corner: triangle * 3 + corner
+    std::vector<FloatWelder::Key> vertices;  ///< its own, in order of first use
+    std::vector<int> corners;                ///< 3 per triangle, into vertices
+    std::uint64_t bad = kNone;               ///< its first non-finite corner: triangle * 3 + corner
   };
   std::vector<Block> blocks(std::size_t((count + kBlock - 1) / kBlock));
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
@@ -209,8 +211,8 @@ Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t
           block.bad = 3 * t + std::uint64_t(k);
           return;
         }
-        const int v = welder.add(key, block.vertices);
-        if (std::size_t(v) == block.keys.size()) block.keys.push_back(key);
+        const int v = welder.add(key, block.vertices.size());
+        if (std::size_t(v) == block.vertices.size()) block.vertices.push_back(key);
         block.corners.push_back(v);
       }
     }
@@ -221,11 +223,13 @@ Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t
   FloatWelder welder(count);
   std::vector<std::vector<int>> global(blocks.size());  // per block: its vertex -> the mesh's
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    global[b].reserve(blocks[b].keys.size());
-    for (const FloatWelder::Key& key : blocks[b].keys)
-      global[b].push_back(welder.add(key, mesh.points));
+    global[b].reserve(blocks[b].vertices.size());
+    for (const FloatWelder::Key& key : blocks[b].vertices) {
+      const int v = welder.add(key, mesh.points.size());
+      if (std::size_t(v) == mesh.points.size()) mesh.points.push_back(FloatWelder::point(key));
+      global[b].push_back(v);
+    }
     blocks[b].vertices = {};
-    blocks[b].keys = {};
   }
   mesh.faces.assignUniform(count, 3);
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
