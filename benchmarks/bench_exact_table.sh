@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Where exact pieces stand (issue 9): every pair of ../shared/data and tests/data/repair decomposed
-# by the CLI at its default resolution with --skin exact and with --skin auto; one Markdown row
-# per pair: closed balls, the pieces' volume error, skin fragments with no inside cell, and what
-# auto writes. Pairs whose files are absent are skipped.
+# by the CLI at its default resolution with --skin exact --keep-open (the cut pieces as they
+# are), --skin exact (cut pieces that do not close merged with the pieces they meet there) and
+# --skin auto; one Markdown row per pair: cut pieces, closed balls as cut, pieces and balls once
+# merged, the volume error, skin fragments with no inside cell, and what auto writes. Pairs
+# whose files are absent are skipped.
 #   benchmarks/bench_exact_table.sh [POLYFAB_CLI]   (default build/tools/polyfab)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,21 +15,25 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 row() {
   local name=$1 model=$2 polycube=$3
-  [[ -f $model && -f $polycube ]] || { echo "| $name | absent | | | |"; return; }
+  [[ -f $model && -f $polycube ]] || { echo "| $name | absent | | | | | |"; return; }
+  "$cli" decompose "$model" "$polycube" -o "$out/$name-cut" --skin exact --keep-open -q \
+    --no-timings >/dev/null
   for skin in exact auto; do
     "$cli" decompose "$model" "$polycube" -o "$out/$name-$skin" --skin $skin -q --no-timings \
       >/dev/null
   done
-  python3 - "$name" "$out/$name-exact/report.json" "$out/$name-auto/report.json" <<'PY'
+  python3 - "$name" "$out/$name-cut/report.json" "$out/$name-exact/report.json" \
+    "$out/$name-auto/report.json" <<'PY'
 import json, sys
-e, a = (json.load(open(p)) for p in sys.argv[2:4])
+c, e, a = (json.load(open(p)) for p in sys.argv[2:5])
 t = e["totals"]
-print(f"| {sys.argv[1]} | {t['balls']}/{len(e['pieces'])} | {t['volume_error']:.1e} | "
+print(f"| {sys.argv[1]} | {len(c['pieces'])} | {c['totals']['balls']}/{len(c['pieces'])} | "
+      f"{t['balls']}/{len(e['pieces'])} | {t['volume_error']:.1e} | "
       f"{t['exact']['unlabelled_fragments']} | {a['totals']['skin']} |")
 PY
 }
-echo "| pair | exact balls | exact volume error | unlabelled fragments | auto writes |"
-echo "| --- | --- | --- | --- | --- |"
+echo "| pair | cut pieces | balls as cut | exact pieces: balls | volume error | unlabelled fragments | auto writes |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
 c=$shared/cherchi2016
 h=$shared/huang2014
 row cherchi-bunny "$c/bunny/model_out.mesh" "$c/bunny/polycube_out.mesh"

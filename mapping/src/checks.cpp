@@ -93,9 +93,14 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
       const auto count = j - i;
       if (count == 1) ++check.boundaryEdges;
       if (count > 2) ++check.nonManifoldEdges;
+      if (count != 2)
+        check.defectVertices.insert(check.defectVertices.end(), {global[u], global[i->first]});
       if (count == 2) {
         const int c0 = i->second, c1 = (i + 1)->second;
-        if (cornerVertex[c0] == cornerVertex[c1]) ++check.misorientedEdges;
+        if (cornerVertex[c0] == cornerVertex[c1]) {
+          ++check.misorientedEdges;
+          check.defectVertices.insert(check.defectVertices.end(), {global[u], global[i->first]});
+        }
         for (int vertex : {global[u], global[i->first]})
           corners.unite(cornerOf(c0, vertex), cornerOf(c1, vertex));
       }
@@ -109,10 +114,14 @@ PieceCheck checkPiece(const Pieces& pieces, int pieceId) {
     for (const auto& item : row)
       if (item.first != row.begin()->first) {
         ++check.nonManifoldVertices;
+        check.defectVertices.push_back(global[v]);
         break;
       }
   }
 
+  std::sort(check.defectVertices.begin(), check.defectVertices.end());
+  check.defectVertices.erase(std::unique(check.defectVertices.begin(), check.defectVertices.end()),
+                             check.defectVertices.end());
   check.closed = check.boundaryEdges == 0 && check.nonManifoldEdges == 0;
   check.manifold = check.closed && check.nonManifoldVertices == 0;
   check.oriented = check.misorientedEdges == 0 && check.nonManifoldEdges == 0;

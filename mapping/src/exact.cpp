@@ -1,4 +1,5 @@
 #include <polyfab/detail/rows.h>
+#include <polyfab/detail/union_find.h>
 #include <polyfab/io/enum_names.h>
 #include <polyfab/io/error.h>
 #include <polyfab/mapping/checks.h>
@@ -255,8 +256,7 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   clipper.clipSurface(polycube.triangles, frags);
   std::vector<int> skinPieces(frags.size());
   tbb::parallel_for(std::size_t(0), frags.size(), [&](std::size_t f) {
-    skinPieces[f] =
-        skinPiece(frags[f], clipper.vertices(), polycube, untangled.points, cells);
+    skinPieces[f] = skinPiece(frags[f], clipper.vertices(), polycube, untangled.points, cells);
   });
   const detail::OrphanCounts orphans = detail::labelOrphans(
       frags, clipper.vertices(), planes,
@@ -330,6 +330,92 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
 }
 
 namespace {
+
+std::size_t openPieces(const std::vector<PieceCheck>& checks) {
+  return std::size_t(
+      std::count_if(checks.begin(), checks.end(), [](const PieceCheck& c) { return !c.isBall(); }));
+}
+
+/// Cuboid groups after each piece that is not a ball is merged with every piece using one of its
+/// defect vertices (PieceCheck::defectVertices: where its open or pinched surface meets its
+/// neighbours'), in order of each group's first piece.
+std::vector<std::vector<int>> mergedGroups(const Pieces& pieces,
+                                           const std::vector<PieceCheck>& checks) {
+  std::vector<std::uint8_t> defect(pieces.points.size(), 0);
+  for (const PieceCheck& check : checks)
+    for (int v : check.defectVertices) defect[std::size_t(v)] = 1;
+  std::vector<int> firstPiece(pieces.points.size(), -1);
+  polyfab::detail::UnionFind merged(pieces.pieces.size());
+  auto use = [&](int v, int p) {
+    if (!defect[std::size_t(v)]) return;
+    int& first = firstPiece[std::size_t(v)];
+    if (first < 0) first = p;
+    merged.unite(first, p);
+  };
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+    for (const auto& t : pieces.pieces[p].triangles)
+      for (int v : t) use(v, int(p));
+    for (const auto& q : pieces.pieces[p].quads)
+      for (int v : q) use(v, int(p));
+  }
+  std::vector<int> slot(pieces.pieces.size(), -1);
+  std::vector<std::vector<int>> groups;
+  for (std::size_t p = 0; p < pieces.pieces.size(); ++p) {
+    int& g = slot[std::size_t(merged.find(int(p)))];
+    if (g < 0) {
+      g = int(groups.size());
+      groups.emplace_back();
+    }
+    const auto& cuboids = pieces.pieces[p].cuboids;
+    groups[std::size_t(g)].insert(groups[std::size_t(g)].end(), cuboids.begin(), cuboids.end());
+  }
+  for (auto& g : groups) std::sort(g.begin(), g.end());
+  return groups;
+}
+
+/// Where the input polycube folds (huang2014 kitty and rockerArm: a strip folded over a
+/// polycube edge, a floor triangle poking out of a reflex corner), the cut curve has no
+/// consistent interface and the pieces meeting there do not close. Each such piece is merged
+/// with the pieces that share its defect vertices and the merged pieces are mapped again, until
+/// every piece closes, nothing more merges or kMaxMergeRounds; the mapping with the fewest open
+/// pieces is kept (the first of equals: the most pieces). The skin stays the model's surface.
+constexpr int kMaxMergeRounds = 8;
+void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+                     const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
+                     const ExactOptions& options, Pieces& pieces, std::vector<PieceCheck>& checks) {
+  const std::size_t cut = pieces.pieces.size(), open = openPieces(checks);
+  if (open == 0) return;
+  int first = -1;
+  for (std::size_t i = 0; i < checks.size() && first < 0; ++i)
+    if (!checks[i].isBall()) first = int(i);
+  const std::string what = std::to_string(open) + " of " + std::to_string(cut) +
+                           " cut pieces did not close (first: piece " +
+                           std::to_string(pieces.pieces[std::size_t(first)].id) + ": " +
+                           checks[std::size_t(first)].describe() + ")";
+  Pieces current = pieces;
+  std::vector<PieceCheck> currentChecks = checks;
+  std::size_t bestOpen = open, rounds = 0;
+  for (int round = 0; round < kMaxMergeRounds && openPieces(currentChecks) > 0; ++round) {
+    const auto groups = mergedGroups(current, currentChecks);
+    if (groups.size() == current.pieces.size()) break;  // no open piece meets another
+    current = mapExact(pair, polycube, lattice, decomposition, groups, options);
+    currentChecks = checkPieces(current);
+    ++rounds;
+    if (openPieces(currentChecks) < bestOpen) {
+      bestOpen = openPieces(currentChecks);
+      pieces = current;
+      checks = currentChecks;
+    }
+  }
+  pieces.exact.openCutPieces = open;
+  pieces.exact.mergeRounds = rounds;
+  pieces.exact.mergedPieces = cut - pieces.pieces.size();
+  if (pieces.exact.mergedPieces > 0)
+    pieces.skinMerge =
+        what + "; merged with the pieces they meet there: " + std::to_string(pieces.pieces.size()) +
+        " pieces, " + std::to_string(bestOpen) + " still open";
+}
+
 const io::EnumName<SkinMode> kSkinModes[] = {
     {SkinMode::Auto, "auto"}, {SkinMode::Exact, "exact"}, {SkinMode::Lattice, "lattice"}};
 
@@ -372,8 +458,14 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   exact.quadSize = options.quadSize;
   exact.progress = options.progress;
   Pieces pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
-  if (options.skin == SkinMode::Exact) return pieces;
+  if (options.skin == SkinMode::Exact && !options.mergeOpenPieces) return pieces;
   std::vector<PieceCheck> found = checkPieces(pieces);
+  if (options.mergeOpenPieces)
+    mergeOpenPieces(pair, polycube, lattice, decomposition, exact, pieces, found);
+  if (options.skin == SkinMode::Exact) {
+    if (checks) *checks = std::move(found);
+    return pieces;
+  }
   const std::string why = exactDefects(pieces, found);
   if (why.empty()) {
     if (checks) *checks = std::move(found);
@@ -381,6 +473,8 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   }
   Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   resampled.skinFallback = why;
+  if (pieces.exact.mergeRounds > 0)
+    resampled.skinFallback += " after merging open cut pieces (" + pieces.skinMerge + ")";
   return resampled;
 }
 

@@ -36,6 +36,7 @@ struct Keywords {
   std::string interfaces = "smooth";
   int threads = 0;
   std::string skin = "auto";
+  bool keepOpen = false;
   // Bare meshes (decompose_mesh): the voxel polycube.
   int cells = vdbcore::VoxelOptions{}.cells;
   double cellSize = 0;
@@ -61,6 +62,7 @@ struct Keywords {
         interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
     o.threads = threads;
     o.mapping.skin = mapping::skinModeFromString(skin);
+    o.mapping.mergeOpenPieces = !keepOpen;
     o.voxel.cells = cells;
     o.voxel.cellSize = cellSize;
     o.voxel.align = vdbcore::alignFromString(align);
@@ -89,6 +91,7 @@ const Keyword kKeywords[] = {
     {"interfaces", [](Keywords& k, py::handle v) { k.interfaces = py::cast<std::string>(v); }},
     {"threads", [](Keywords& k, py::handle v) { k.threads = py::cast<int>(v); }},
     {"skin", [](Keywords& k, py::handle v) { k.skin = py::cast<std::string>(v); }},
+    {"keep_open", [](Keywords& k, py::handle v) { k.keepOpen = py::cast<bool>(v); }},
     {"cells", [](Keywords& k, py::handle v) { k.cells = py::cast<int>(v); }},
     {"cell_size", [](Keywords& k, py::handle v) { k.cellSize = py::cast<double>(v); }},
     {"align", [](Keywords& k, py::handle v) { k.align = py::cast<std::string>(v); }},
@@ -128,7 +131,8 @@ Keywords keywords(const py::kwargs& kwargs) {
 const char* kKeywordDoc =
     "Keywords: cuts ('paper', 'local', 'minimal'), resolution (0 = automatic), scale, "
     "snap_tolerance, align_tolerance, until ('lattice', 'cuboids', 'pieces'), quad_size, "
-    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice'); "
+    "interfaces ('smooth', 'planar'), threads (0 = all cores), skin ('auto', 'exact', 'lattice'), "
+    "keep_open (exact skin: keep cut pieces that do not close instead of merging them); "
     "for bare meshes cells (along the longest side), cell_size (model units, overrides cells), "
     "align ('auto', 'none'), repair (rebuild a broken surface from a level set). "
     "Print plan (runs when printer is given): printer ('WxDxH' in mm or 'prusa-mk4', "

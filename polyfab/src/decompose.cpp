@@ -161,6 +161,10 @@ void runStages(Result& r, const Options& o) {
     return mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, mapOptions,
                             &checks);
   });
+  if (!r.mapped.skinMerge.empty())
+    r.warnings.push_back("exact skin: " + r.mapped.skinMerge +
+                         " (the input polycube folds there); give --keep-open (Python: "
+                         "keep_open=True) to keep the cut pieces as they are");
   if (!r.mapped.skinFallback.empty())
     r.warnings.push_back("exact skin: " + r.mapped.skinFallback +
                          "; the pieces are the lattice resampling instead (skin auto); give "

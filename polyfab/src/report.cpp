@@ -90,6 +90,25 @@ void addEdges(Json& report, const Result& r) {
   report["self_touching"] = touches;
 }
 
+/// A piece's entry as its cuboids make it: their lattice box, cells, and internal when all are.
+Json cuboidsEntry(const sweep::Decomposition& d, int id, const std::vector<int>& cuboids) {
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = Eigen::Vector3i::Zero();
+  std::uint64_t cells = 0;
+  bool internal = true;
+  for (std::size_t i = 0; i < cuboids.size(); ++i) {
+    const sweep::Cuboid& c = d.cuboids[std::size_t(cuboids[i])];
+    lo = i == 0 ? c.min : Eigen::Vector3i(lo.cwiseMin(c.min));
+    hi = i == 0 ? c.max : Eigen::Vector3i(hi.cwiseMax(c.max));
+    cells += c.volume();
+    internal = internal && c.internal;
+  }
+  return {{"id", id},
+          {"cuboids", cuboids},
+          {"box", {{"min", ivec(lo)}, {"max", ivec(hi)}}},
+          {"cells", cells},
+          {"internal", internal}};
+}
+
 void addCuboids(Json& report, const sweep::Decomposition& d) {
   report["counts"] = {
       {"pieces", d.cuboids.size()},
@@ -101,12 +120,7 @@ void addCuboids(Json& report, const sweep::Decomposition& d) {
       {"cut_regions", d.cutRegions},
       {"cut_planes", {d.cutPlanes[0].size(), d.cutPlanes[1].size(), d.cutPlanes[2].size()}}};
   Json pieces = Json::array();
-  for (const auto& c : d.cuboids)
-    pieces.push_back({{"id", c.id},
-                      {"cuboids", {c.id}},
-                      {"box", {{"min", ivec(c.min)}, {"max", ivec(c.max)}}},
-                      {"cells", c.volume()},
-                      {"internal", c.internal}});
+  for (const auto& c : d.cuboids) pieces.push_back(cuboidsEntry(d, c.id, {c.id}));
   report["pieces"] = pieces;
   Json adjacency = Json::array();
   for (const auto& a : d.adjacency)
@@ -121,7 +135,8 @@ void addCuboids(Json& report, const sweep::Decomposition& d) {
 void addPieces(Json& report, const Result& r) {
   double volume = 0;
   std::size_t balls = 0, skin = 0, interface = 0;
-  auto& list = report["pieces"];
+  // One entry per mapped piece (several cuboids where the mapping merged them).
+  Json list = Json::array();
   for (std::size_t i = 0; i < r.pieces.size(); ++i) {
     const Piece& piece = r.pieces[i];
     const mapping::PieceMesh& mapped = r.mapped.pieces[i];
@@ -130,8 +145,7 @@ void addPieces(Json& report, const Result& r) {
     balls += check.isBall();
     skin += mapped.skinFaces;
     interface += mapped.interfaceFaces;
-    Json& entry = list[i];
-    entry["cuboids"] = piece.cuboids;
+    Json entry = cuboidsEntry(r.decomposition, piece.id, piece.cuboids);
     entry["model_bbox"] = {{"min", vec(piece.bboxMin)}, {"max", vec(piece.bboxMax)}};
     entry["volume"] = piece.volume;
     entry["faces"] = {{"skin", mapped.skinFaces}, {"interface", mapped.interfaceFaces}};
@@ -144,7 +158,9 @@ void addPieces(Json& report, const Result& r) {
                         {"oriented", check.oriented}, {"outward", check.outward},
                         {"euler", check.euler},       {"ball", check.isBall()},
                         {"summary", check.describe()}};
+    list.push_back(std::move(entry));
   }
+  report["pieces"] = std::move(list);
   const double modelVolume = std::abs(r.pair.report.modelVolume);
   report["totals"] = {
       {"pieces_volume", volume},
@@ -159,6 +175,7 @@ void addPieces(Json& report, const Result& r) {
       {"interface_faces", interface}};
   report["totals"]["skin"] = mapping::toString(r.mapped.skin);
   if (!r.mapped.skinFallback.empty()) report["totals"]["skin_fallback"] = r.mapped.skinFallback;
+  if (!r.mapped.skinMerge.empty()) report["totals"]["skin_merge"] = r.mapped.skinMerge;
   if (r.mapped.skin == mapping::SkinMode::Exact) {
     const mapping::ExactStats& e = r.mapped.exact;
     report["totals"]["exact"] = {{"cut_triangles", e.cutTriangles},
@@ -171,7 +188,10 @@ void addPieces(Json& report, const Result& r) {
                                  {"turned_elements", e.turnedElements},
                                  {"turned_after_untangling", e.turnedAfterUntangling},
                                  {"untangled_vertices", e.untangledVertices},
-                                 {"stitched_loops", e.stitchedLoops}};
+                                 {"stitched_loops", e.stitchedLoops},
+                                 {"open_cut_pieces", e.openCutPieces},
+                                 {"merged_pieces", e.mergedPieces},
+                                 {"merge_rounds", e.mergeRounds}};
   }
 }
 
@@ -223,6 +243,7 @@ nlohmann::ordered_json reportJson(const Result& r, bool timings) {
   if (o.until == Stage::Pieces) {
     report["parameters"]["skin"] = mapping::toString(o.mapping.skin);
     report["parameters"]["quad_size"] = o.mapping.quadSize;
+    report["parameters"]["keep_open"] = !o.mapping.mergeOpenPieces;
     report["parameters"]["interfaces"] =
         o.mapping.interfaces == mapping::InterfaceMode::Planar ? "planar" : "smooth";
   }

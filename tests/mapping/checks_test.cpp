@@ -40,6 +40,7 @@ TEST(CheckPiece, ACubeIsABall) {
   EXPECT_EQ(c.edges, 12u);
   EXPECT_EQ(c.faces, 6u);
   EXPECT_EQ(c.describe(), "ok");
+  EXPECT_TRUE(c.defectVertices.empty());
 }
 
 TEST(CheckPiece, FindsHolesFlipsAndPinches) {
@@ -49,6 +50,7 @@ TEST(CheckPiece, FindsHolesFlipsAndPinches) {
   auto c = checkPiece(open, 0);
   EXPECT_FALSE(c.closed);
   EXPECT_EQ(c.boundaryEdges, 4u);
+  EXPECT_EQ(c.defectVertices, (std::vector<int>{1, 3, 5, 7}));  // the dropped face x = 1
 
   Pieces flipped;
   addCube(flipped, Eigen::Vector3d::Zero());
@@ -58,6 +60,7 @@ TEST(CheckPiece, FindsHolesFlipsAndPinches) {
   EXPECT_TRUE(c.closed);
   EXPECT_FALSE(c.oriented);
   EXPECT_EQ(c.misorientedEdges, 4u);
+  EXPECT_EQ(c.defectVertices, (std::vector<int>{0, 1, 2, 3}));
 
   // Two cubes touching at one corner, merged into one vertex: closed but pinched.
   Pieces pinched;
@@ -70,6 +73,7 @@ TEST(CheckPiece, FindsHolesFlipsAndPinches) {
   EXPECT_TRUE(c.closed);
   EXPECT_FALSE(c.manifold);
   EXPECT_EQ(c.nonManifoldVertices, 1u);
+  EXPECT_EQ(c.defectVertices, std::vector<int>{7});
   EXPECT_EQ(c.euler, 3);
 
   Pieces inward;
@@ -96,10 +100,13 @@ polyfab::mapping::PieceCheck referenceCheck(const polyfab::mapping::PieceMesh& p
   polyfab::mapping::PieceCheck c;
   c.vertices = vertices.size();
   c.edges = sides.size();
+  std::set<int> defects;
   for (const auto& [edge, uses] : sides) {
     c.boundaryEdges += uses.size() == 1;
     c.nonManifoldEdges += uses.size() > 2;
     c.misorientedEdges += uses.size() == 2 && uses[0].second == uses[1].second;
+    if (uses.size() != 2 || uses[0].second == uses[1].second)
+      defects.insert({edge.first, edge.second});
   }
   for (int v : vertices) {
     // Corners of v: (face, position); two are joined when their faces share a manifold edge
@@ -130,7 +137,9 @@ polyfab::mapping::PieceCheck referenceCheck(const polyfab::mapping::PieceMesh& p
       }
     }
     c.nonManifoldVertices += std::count(seen.begin(), seen.end(), 0) > 0;
+    if (std::count(seen.begin(), seen.end(), 0) > 0) defects.insert(v);
   }
+  c.defectVertices.assign(defects.begin(), defects.end());
   c.euler = int(c.vertices) - int(c.edges) + int(faces.size());
   return c;
 }
@@ -196,6 +205,7 @@ TEST(CheckPiece, AgreesWithABruteForceTwinOnDamagedMeshes) {
     EXPECT_EQ(fast.misorientedEdges, slow.misorientedEdges);
     EXPECT_EQ(fast.nonManifoldVertices, slow.nonManifoldVertices);
     EXPECT_EQ(fast.euler, slow.euler);
+    EXPECT_EQ(fast.defectVertices, slow.defectVertices);
     seen[0] += slow.nonManifoldVertices > 0, seen[1] += slow.misorientedEdges > 0;
     seen[2] += slow.boundaryEdges > 0, seen[3] += slow.nonManifoldEdges > 0;
   }

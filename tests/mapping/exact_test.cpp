@@ -212,6 +212,89 @@ TEST(ExactReal, CherchiHand) {
 TEST(ExactReal, KittyTetClosesOnceUntangled) {
   realPair("huang2014/kitty-tet/orig.tet.vtk", "huang2014/kitty-tet/polycube.tet.vtk", true);
 }
+// The surface pairs whose input polycubes fold (huang2014 kitty: a strip folded over a polycube
+// edge and a floor triangle poking out of a reflex corner; rockerArm: notches thinner than a
+// cell): cut as they are, the pieces meeting there do not close. mapSkin() merges each with the
+// pieces it meets there until every piece closes; the skin is still exactly the model's.
+void expectMergedPiecesClose(const std::string& model, const std::string& polycube,
+                             sweep::CutMode mode) {
+  const auto m = polyfab::test::sharedData(model), c = polyfab::test::sharedData(polycube);
+  if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
+  ExactRun r;
+  r.pair = vdb::loadPair(m, c);
+  r.polycube = vdb::snapPolycube(r.pair, {});
+  r.lattice = vdb::rasterize(r.polycube);
+  sweep::SweepOptions sw;
+  sw.mode = mode;
+  r.decomposition = sweep::decompose(r.lattice, sw);
+  mapping::MappingOptions keep;
+  keep.skin = mapping::SkinMode::Exact;
+  keep.mergeOpenPieces = false;
+  const Pieces cut = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, keep);
+  const auto cutChecks = mapping::checkPieces(cut);
+  std::vector<int> openCut;
+  for (std::size_t p = 0; p < cutChecks.size(); ++p)
+    if (!cutChecks[p].isBall()) openCut.push_back(int(p));
+  std::vector<mapping::PieceCheck> checks;
+  r.pieces = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {}, &checks);
+  EXPECT_EQ(r.pieces.skin, mapping::SkinMode::Exact) << r.pieces.skinFallback;
+  ASSERT_EQ(checks.size(), r.pieces.pieces.size());
+  expectExact(r);
+  EXPECT_EQ(r.pieces.exact.openCutPieces, openCut.size());
+  EXPECT_EQ(r.pieces.pieces.size() + r.pieces.exact.mergedPieces, cut.pieces.size());
+  std::cout << "[ exact    ] " << openCut.size() << " of " << cut.pieces.size()
+            << " cut pieces open; merged into " << r.pieces.pieces.size() << " pieces in "
+            << r.pieces.exact.mergeRounds << " rounds\n";
+  if (openCut.empty()) {  // the exact mapping has learnt to close these cuts: nothing merged
+    EXPECT_TRUE(r.pieces.skinMerge.empty());
+    return;
+  }
+  EXPECT_GT(r.pieces.exact.mergedPieces, 0u);
+  EXPECT_NE(r.pieces.skinMerge.find(std::to_string(openCut.size()) + " of "), std::string::npos)
+      << r.pieces.skinMerge;
+  // Whole cut pieces are merged, each group around a piece that was open; every cuboid once.
+  std::map<int, int> pieceOfCuboid;
+  for (std::size_t p = 0; p < r.pieces.pieces.size(); ++p)
+    for (int cuboid : r.pieces.pieces[p].cuboids)
+      EXPECT_TRUE(pieceOfCuboid.emplace(cuboid, int(p)).second) << "cuboid " << cuboid;
+  EXPECT_EQ(pieceOfCuboid.size(), r.decomposition.cuboids.size());
+  std::vector<std::vector<int>> members(r.pieces.pieces.size());
+  for (std::size_t q = 0; q < cut.pieces.size(); ++q) {
+    const int p = pieceOfCuboid.at(cut.pieces[q].cuboids.front());
+    for (int cuboid : cut.pieces[q].cuboids) EXPECT_EQ(pieceOfCuboid.at(cuboid), p);
+    members[std::size_t(p)].push_back(int(q));
+  }
+  for (const auto& group : members) {
+    if (group.size() < 2) continue;
+    EXPECT_TRUE(std::any_of(group.begin(), group.end(), [&](int q) {
+      return std::binary_search(openCut.begin(), openCut.end(), q);
+    })) << "pieces merged around no open cut piece";
+  }
+  // The skin is clipped by the same planes whatever the pieces: the same fragments.
+  std::size_t skin = 0, cutSkin = 0;
+  for (const auto& piece : r.pieces.pieces) skin += piece.skinFaces;
+  for (const auto& piece : cut.pieces) cutSkin += piece.skinFaces;
+  EXPECT_EQ(skin, cutSkin);
+}
+
+TEST(ExactMerge, KittyClosesWhereItsPolycubeFolds) {
+  expectMergedPiecesClose("huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj",
+                          sweep::CutMode::Paper);
+}
+TEST(ExactMerge, RockerArmClosesWhereItsPolycubeFolds) {
+  expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
+                          sweep::CutMode::Paper);
+}
+TEST(ExactMerge, RockerArmMinimalCuts) {
+  expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
+                          sweep::CutMode::Minimal);
+}
+// A cut through a sliver that snapping collapsed onto an edge line.
+TEST(ExactMerge, FandiskMinimalCuts) {
+  expectMergedPiecesClose("huang2014/fandisk/orig.obj", "huang2014/fandisk/polycube.obj",
+                          sweep::CutMode::Minimal);
+}
+
 // Its cut curve crossed itself on z = 32 while turned-over triangles were classified by their
 // snapped normals; faced their charts' way, every plane triangulates.
 TEST(ExactReal, KittySurface) {
@@ -342,12 +425,16 @@ TEST(ExactAuto, FallsBackToTheLatticeWhenExactPiecesDoNotClose) {
   const vdb::SnappedPolycube polycube = vdb::snapPolycube(pair, so);
   const vdb::Lattice lattice = vdb::rasterize(polycube);
   const sweep::Decomposition d = sweep::decompose(lattice, {});
+  // Without merging the pieces that do not close (ExactMerge above).
   mapping::MappingOptions exactOnly;
   exactOnly.skin = mapping::SkinMode::Exact;
+  exactOnly.mergeOpenPieces = false;
   const Pieces exact = mapping::mapSkin(pair, polycube, lattice, d, {}, exactOnly);
   std::size_t exactBalls = 0;
   for (const auto& check : mapping::checkPieces(exact)) exactBalls += check.isBall();
-  const Pieces chosen = mapping::mapSkin(pair, polycube, lattice, d, {}, {});
+  mapping::MappingOptions autoOnly;
+  autoOnly.mergeOpenPieces = false;
+  const Pieces chosen = mapping::mapSkin(pair, polycube, lattice, d, {}, autoOnly);
   if (exactBalls == exact.pieces.size()) {
     // The exact mapping has learnt to close kitty: auto must then keep it.
     EXPECT_EQ(chosen.skin, mapping::SkinMode::Exact);

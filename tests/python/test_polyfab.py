@@ -174,3 +174,30 @@ def test_print_plan_keywords(good_u, tmp_path):
         polyfab.decompose(m, p, printer="prusa-mk4", merge="glue")
     with pytest.raises(polyfab.InputError, match="until"):
         polyfab.decompose(m, p, printer="prusa-mk4", until="cuboids")
+
+
+SHARED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data")
+
+
+def test_cut_pieces_that_do_not_close_are_merged_unless_kept_open():
+    m = os.path.join(SHARED, "huang2014", "kitty", "orig.obj")
+    p = os.path.join(SHARED, "huang2014", "kitty", "polycube.obj")
+    if not (os.path.exists(m) and os.path.exists(p)):
+        pytest.skip("../shared/data/huang2014/kitty is absent; skipped")
+    cut = polyfab.decompose(m, p, skin="exact", keep_open=True)
+    merged = polyfab.decompose(m, p, skin="exact")
+    assert len(cut.pieces) == cut.counts["pieces"]
+    assert all(piece.is_ball for piece in merged.pieces), [x.check for x in merged.pieces]
+    report = json.loads(merged.report())
+    assert report["parameters"]["keep_open"] is False
+    assert json.loads(cut.report())["parameters"]["keep_open"] is True
+    gone = report["totals"]["exact"]["merged_pieces"]
+    assert len(merged.pieces) + gone == len(cut.pieces)
+    # Every cuboid in exactly one piece.
+    assert sorted(c for x in merged.pieces for c in x.cuboids) == list(range(cut.counts["pieces"]))
+    if all(piece.is_ball for piece in cut.pieces):  # the cuts have learnt to close kitty
+        assert gone == 0
+        return
+    assert gone > 0
+    assert any("merged with the pieces they meet there" in w for w in merged.warnings)
+    assert not any("merged with the pieces" in w for w in cut.warnings)

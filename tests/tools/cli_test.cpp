@@ -317,9 +317,20 @@ TEST(Cli, EverySharedPairInEveryModeGivesClosedPiecesThatAddUp) {
           runCli({"decompose", m.string(), c.string(), "-o", dir.string(), "--cuts", mode, "-q"});
       ASSERT_EQ(r.exitCode, 0) << p[0] << " " << mode << ": " << r.err;
       const json j = readJson(dir / "report.json");
-      const std::size_t n = j["counts"]["pieces"];
-      (std::string(mode) == "paper" ? paper : std::string(mode) == "local" ? local : minimal) = n;
+      const std::size_t cut = j["counts"]["pieces"];
+      (std::string(mode) == "paper" ? paper : std::string(mode) == "local" ? local : minimal) = cut;
+      // Cut pieces that did not close where the input polycube folds are merged (one entry
+      // per piece written, each listing its cuboids).
+      const std::size_t n = j["pieces"].size();
+      std::size_t merged = 0, cuboids = 0;
+      if (j["totals"].contains("exact")) merged = j["totals"]["exact"]["merged_pieces"];
+      for (const auto& piece : j["pieces"]) cuboids += piece["cuboids"].size();
+      EXPECT_EQ(n + merged, cut) << p[0] << " " << mode;
+      EXPECT_EQ(cuboids, cut) << p[0] << " " << mode;
       EXPECT_EQ(j["totals"]["balls"].get<std::size_t>(), n) << p[0] << " " << mode;
+      // Exact pieces on every shared pair (auto resampled none of them).
+      EXPECT_EQ(j["totals"]["skin"], "exact") << p[0] << " " << mode;
+      EXPECT_FALSE(j["totals"].contains("skin_fallback")) << p[0] << " " << mode;
       EXPECT_LT(std::abs(j["totals"]["volume_error"].get<double>()), 0.01) << p[0] << " " << mode;
       for (const char* view : {"pieces.obj", "exploded.obj"}) {
         const std::string text = readText(dir / view);
@@ -340,6 +351,30 @@ TEST(Cli, EverySharedPairInEveryModeGivesClosedPiecesThatAddUp) {
     EXPECT_LE(local, paper) << p[0];
   }
   if (ran == 0) GTEST_SKIP() << "../shared/data is absent; skipped";
+}
+
+// --keep-open: the cut pieces as they are (huang2014 kitty: 15, some open where the input
+// polycube folds), not merged into closed ones.
+TEST(Cli, KeepOpenKeepsTheCutPieces) {
+  auto m = sharedData("huang2014/kitty/orig.obj"), c = sharedData("huang2014/kitty/polycube.obj");
+  if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/huang2014/kitty is absent; skipped";
+  TempDir out;
+  auto r = runCli({"decompose", m.string(), c.string(), "-o", (out / "cut").string(), "--skin",
+                   "exact", "--keep-open", "-q"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json cut = readJson(out / "cut" / "report.json");
+  EXPECT_EQ(cut["pieces"].size(), cut["counts"]["pieces"].get<std::size_t>());
+  EXPECT_EQ(cut["parameters"]["keep_open"], true);
+  EXPECT_EQ(cut["totals"]["exact"]["merged_pieces"], 0);
+  EXPECT_FALSE(cut["totals"].contains("skin_merge"));
+  r = runCli(
+      {"decompose", m.string(), c.string(), "-o", (out / "merged").string(), "--skin", "exact"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json merged = readJson(out / "merged" / "report.json");
+  EXPECT_EQ(merged["totals"]["balls"].get<std::size_t>(), merged["pieces"].size());
+  if (cut["totals"]["balls"] == cut["pieces"].size()) return;  // kitty closes as cut now
+  EXPECT_LT(merged["pieces"].size(), cut["pieces"].size());
+  EXPECT_NE(r.err.find("give --keep-open"), std::string::npos) << r.err;
 }
 
 TEST(Cli, PrinterPlansThePrint) {

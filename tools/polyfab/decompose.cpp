@@ -39,6 +39,7 @@ struct DecomposeArgs {
   int quadSize = 1;
   std::string interfaces = "smooth";
   std::string skin = "auto";
+  bool keepOpen = false;
   std::string format = "obj";
   double explode = 0.3;
   bool preview = false;
@@ -59,6 +60,7 @@ Options facadeOptions(const DecomposeArgs& args, const Progress& progress) {
   o.mapping.interfaces =
       args.interfaces == "planar" ? mapping::InterfaceMode::Planar : mapping::InterfaceMode::Smooth;
   o.mapping.skin = mapping::skinModeFromString(args.skin);
+  o.mapping.mergeOpenPieces = !args.keepOpen;
   o.threads = args.threads;
   o.progress = progress;
   o.print = fabrication::planOptions(args.print);
@@ -170,6 +172,10 @@ Runner addDecomposeCommand(CLI::App& app) {
                  "model); lattice: the paper's resampling on lattice quads (follows the "
                  "resolution); auto: exact unless its pieces do not all close, then lattice")
       ->capture_default_str();
+  app.add_flag("--keep-open", args->keepOpen,
+               "Exact skin: keep cut pieces that do not close where the input polycube folds "
+               "as they are (auto: resample them) instead of merging them with the pieces they "
+               "meet there");
   app.add_option("--interfaces", args->interfaces,
                  "smooth: volume map or harmonic extension; planar: flattened cut faces")
       ->capture_default_str();

@@ -23,6 +23,10 @@ struct PieceCheck {
   std::size_t misorientedEdges = 0;     ///< used twice in the same direction
   std::size_t nonManifoldVertices = 0;  ///< more than one fan of faces
   double volume = 0;                    ///< as in PieceMesh::volume
+  /// Where the piece is not a closed manifold: the vertices (ids into Pieces::points) of its
+  /// open, non-manifold and misoriented edges and its non-manifold vertices, sorted, distinct
+  /// (empty for a ball).
+  std::vector<int> defectVertices;
 
   /// Closed, manifold, oriented, outward, and Euler characteristic 2.
   bool isBall() const { return closed && manifold && oriented && outward && euler == 2; }

@@ -43,12 +43,15 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
                 const ExactOptions& options = {});
 
 /// @brief mapExact() or mapPieces() as MappingOptions::skin says (quadSize, interfaces and
-///        progress passed on). SkinMode::Auto maps exactly, checks every piece (checkPieces())
-///        and, when one is not a closed ball or a skin fragment found no inside cell, maps by
-///        the lattice instead and says why in Pieces::skinFallback.
+///        progress passed on). Exact and auto skins: the exact pieces are checked
+///        (checkPieces()); with MappingOptions::mergeOpenPieces, cut pieces that do not close
+///        (where the input polycube folds) are merged with the pieces they meet there and mapped
+///        again (Pieces::skinMerge, ExactStats::mergedPieces). SkinMode::Auto then, when a piece
+///        is still not a closed ball or a skin fragment found no inside cell, maps the caller's
+///        pieces by the lattice instead and says why in Pieces::skinFallback.
 /// @param checks when not null: checkPieces() of the returned pieces where mapSkin() made them
-///        (SkinMode::Auto keeping the exact pieces), so a caller need not check large models
-///        twice; else cleared
+///        (exact pieces, unless SkinMode::Exact without merging), so a caller need not check
+///        large models twice; else cleared
 Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
                const std::vector<std::vector<int>>& pieceCuboids, const MappingOptions& options,

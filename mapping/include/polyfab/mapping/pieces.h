@@ -44,6 +44,10 @@ struct MappingOptions {
   /// the skin, growing with the distance from it (ExactOptions::quadSize).
   int quadSize = 1;
   InterfaceMode interfaces = InterfaceMode::Smooth;
+  /// Exact skin (mapSkin()): cut pieces that do not close where the input polycube is folded are
+  /// merged with the pieces they meet there and mapped again (Pieces::skinMerge says which);
+  /// false keeps them as cut (SkinMode::Exact) or resamples (SkinMode::Auto).
+  bool mergeOpenPieces = true;
   polyfab::Progress progress;
 };
 
@@ -83,7 +87,7 @@ struct ExactStats {
   /// Skin fragments with no inside cell at their place (given the piece of the fragments
   /// around them), and those of them no piece could take (dropped).
   std::size_t unlabelled = 0, dropped = 0;
-  std::size_t steinerPoints = 0;      ///< interior points of surface-pair interfaces
+  std::size_t steinerPoints = 0;  ///< interior points of surface-pair interfaces
   /// Surface pairs: triangulations refused because the cut curve crossed a cut line (each
   /// retried once without the cut lines, which then crack; twice = no interface there).
   std::size_t failedPlanes = 0;
@@ -94,6 +98,9 @@ struct ExactStats {
   /// Open loops left between two pieces where the snapped polycube is degenerate (its cut curve
   /// has no area in lattice space), closed by a shared patch each (stitch.h).
   std::size_t stitchedLoops = 0;
+  /// mapSkin(): cut pieces that did not close, pieces merged away to close them, and how many
+  /// times the merged pieces were mapped (MappingOptions::mergeOpenPieces).
+  std::size_t openCutPieces = 0, mergedPieces = 0, mergeRounds = 0;
 };
 
 /// @brief All pieces over one shared vertex array: a lattice vertex used by several pieces has one
@@ -114,6 +121,10 @@ struct Pieces {
   /// Set by mapSkin() in SkinMode::Auto when the exact pieces could not stand and the lattice
   /// resampling was used instead: why (e.g. "3 of 15 exact pieces are not closed balls ...").
   std::string skinFallback;
+  /// Set by mapSkin() when cut pieces that did not close were merged with their neighbours:
+  /// which, and what they became (e.g. "5 of 15 cut pieces did not close (first: piece 6: ...);
+  /// merged with the pieces they meet there, 11 pieces").
+  std::string skinMerge;
 };
 
 /// @brief The Embree version the mapping module was built with, e.g. "3.13.5".
