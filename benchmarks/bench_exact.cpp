@@ -12,6 +12,9 @@
 //     triangles, model_triangles_per_s (end to end), peak_rss_MiB (the process's peak so far:
 //     run one benchmark per process for a clean figure), interface_triangles. x0 at R = 64 is
 //     the CI smoke run; asm_out_x4 is 3.57 M triangles (exact also at R = 4096).
+//   exact_merge/<kept_open|merged>/rockerArm_x<k>/<R>   end to end as exact_e2e on huang2014's
+//     rockerArm (its polycube folds: cut pieces open), exact skin with open cut pieces kept and
+//     merged (MappingOptions::mergeOpenPieces): the cost of the merge rounds.
 //   exact_fidelity/<skin>/<pair>/<R>   the Hausdorff distance between the union of the skins and
 //     the model surface (sampled at vertices and triangle centroids, both ways, exact
 //     point-triangle distances), relative to the model's diagonal; R "auto" = the default.
@@ -132,25 +135,27 @@ bool skipped(benchmark::State& state, const std::string& missing) {
   return true;
 }
 
-// Facade options of the end-to-end and fidelity runs: lattice resolution @a r, skin mode.
-Options runOptions(int r, mapping::SkinMode skin) {
+// Facade options of the end-to-end and fidelity runs: lattice resolution @a r, skin mode,
+// whether open cut pieces are merged (MappingOptions::mergeOpenPieces).
+Options runOptions(int r, mapping::SkinMode skin, bool merge = true) {
   Options options;
   options.lattice.resolution = r;
   options.mapping.skin = skin;
+  options.mapping.mergeOpenPieces = merge;
   return options;
 }
 
 void endToEnd(benchmark::State& state, const std::string& name, int levels, int r,
-              mapping::SkinMode skin) {
+              mapping::SkinMode skin, bool merge = true) {
   const SurfacePair& in = surfacePair(name, levels);
   if (skipped(state, in.missing)) return;
-  const Options options = runOptions(r, skin);
+  const Options options = runOptions(r, skin, merge);
   OutputOptions output;
   output.timings = false;
   const fs::path out = fs::temp_directory_path() / "polyfab_bench_exact_out";
   std::map<std::string, double> stageMs;
   double total = 0, triangles = 0, interface = 0;
-  std::size_t pieces = 0, balls = 0;
+  std::size_t pieces = 0, balls = 0, mergeRounds = 0;
   for (auto _ : state) {
     fs::remove_all(out);
     const auto start = std::chrono::steady_clock::now();
@@ -163,6 +168,7 @@ void endToEnd(benchmark::State& state, const std::string& name, int levels, int 
     for (const auto& [stage, ms] : result.timingsMs) stageMs[stage] = ms;
     stageMs["write"] = std::chrono::duration<double, std::milli>(end - written).count();
     pieces = result.pieces.size();
+    mergeRounds = result.mapped.exact.mergeRounds;
     balls = 0;
     triangles = interface = 0;
     for (const auto& p : result.pieces) {
@@ -179,6 +185,7 @@ void endToEnd(benchmark::State& state, const std::string& name, int levels, int 
   state.counters["output_bytes"] = double(folderBytes(out));
   state.counters["pieces"] = double(pieces);
   state.counters["balls"] = double(balls);
+  state.counters["merge_rounds"] = double(mergeRounds);
   state.counters["model_triangles_per_s"] = double(in.triangles) / total;
   state.counters["peak_rss_MiB"] = double(peakRssBytes()) / (1 << 20);
   fs::remove_all(out);
@@ -337,6 +344,25 @@ void registerEndToEnd() {
                              "_x" + std::to_string(c.levels) + "/" + std::to_string(c.r);
       benchmark::RegisterBenchmark(
           id.c_str(), [c, skin](benchmark::State& s) { endToEnd(s, c.name, c.levels, c.r, skin); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseManualTime()
+          ->Iterations(1);
+    }
+  // What merging open cut pieces costs where the input polycube folds: rockerArm (50 of 214 cut
+  // pieces open, 2 merge rounds) subdivided to 1.6 M triangles, exact skin kept open (one
+  // mapping) against merged (three), default resolution.
+  // x0 at R = 64 (its default) is the CI smoke run; x3 at the default ("auto").
+  for (int levels : {0, 3})
+    for (bool merge : {false, true}) {
+      const int r = levels == 0 ? 64 : 0;
+      const std::string id = std::string("exact_merge/") + (merge ? "merged" : "kept_open") +
+                             "/rockerArm_x" + std::to_string(levels) + "/" +
+                             (r ? std::to_string(r) : "auto");
+      benchmark::RegisterBenchmark(id.c_str(),
+                                   [levels, r, merge](benchmark::State& s) {
+                                     endToEnd(s, "rockerArm", levels, r, mapping::SkinMode::Exact,
+                                              merge);
+                                   })
           ->Unit(benchmark::kMillisecond)
           ->UseManualTime()
           ->Iterations(1);

@@ -32,6 +32,9 @@ const std::map<std::string, PairFiles>& sharedPairs() {
       {"hand", {"cherchi2016/hand/model_out.mesh", "cherchi2016/hand/polycube_out.mesh"}},
       {"asm_out", {"cherchi2016/asm/model_out.mesh", "cherchi2016/asm/polycube_out.mesh"}},
       {"asm_in", {"cherchi2016/asm/model_in.mesh", "cherchi2016/asm/polycube_in.mesh"}},
+      // Surface pairs whose input polycubes fold (bench_exact's exact_merge).
+      {"kitty", {"huang2014/kitty/orig.obj", "huang2014/kitty/polycube.obj"}},
+      {"rockerArm", {"huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj"}},
   };
   return pairs;
 }

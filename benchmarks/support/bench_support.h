@@ -31,7 +31,8 @@ struct Input {
   vdbcore::MeshPair pair;
 };
 
-/// "bunny", "hand", "asm_out", "asm_in" (cherchi2016) and "boxes" (synthetic, always there).
+/// "bunny", "hand", "asm_out", "asm_in" (cherchi2016), "kitty", "rockerArm" (huang2014 surface
+/// pairs) and "boxes" (synthetic, always there).
 const std::vector<std::string>& inputNames();
 /// The input called @a name, read or built on first use and kept for the process. Besides
 /// inputNames(), the examples of vdbcore/examples.h ("random:7", "stairs", ...) as volume pairs.

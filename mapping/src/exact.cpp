@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "clip.h"
@@ -336,9 +337,33 @@ std::size_t openPieces(const std::vector<PieceCheck>& checks) {
       std::count_if(checks.begin(), checks.end(), [](const PieceCheck& c) { return !c.isBall(); }));
 }
 
+/// Shell (connected component through shared vertices) of each triangle of @a mesh, numbered
+/// from 0 in order of first triangle.
+std::vector<int> shells(const PieceMesh& mesh) {
+  std::vector<int> ids;
+  for (const auto& t : mesh.triangles) ids.insert(ids.end(), t.begin(), t.end());
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  auto local = [&](int v) {
+    return int(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
+  };
+  polyfab::detail::UnionFind joined(ids.size());
+  for (const auto& t : mesh.triangles)
+    joined.unite(local(t[0]), local(t[1])), joined.unite(local(t[0]), local(t[2]));
+  std::vector<int> number(ids.size(), -1), shell(mesh.triangles.size());
+  int count = 0;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    int& n = number[std::size_t(joined.find(local(mesh.triangles[f][0])))];
+    if (n < 0) n = count++;
+    shell[f] = n;
+  }
+  return shell;
+}
+
 /// Cuboid groups after each piece that is not a ball is merged with every piece using one of its
 /// defect vertices (PieceCheck::defectVertices: where its open or pinched surface meets its
-/// neighbours'), in order of each group's first piece.
+/// neighbours'), or with every piece across its interfaces where it has none, in order of each
+/// group's first piece.
 std::vector<std::vector<int>> mergedGroups(const Pieces& pieces,
                                            const std::vector<PieceCheck>& checks) {
   std::vector<std::uint8_t> defect(pieces.points.size(), 0);
@@ -346,6 +371,24 @@ std::vector<std::vector<int>> mergedGroups(const Pieces& pieces,
     for (int v : check.defectVertices) defect[std::size_t(v)] = 1;
   std::vector<int> firstPiece(pieces.points.size(), -1);
   polyfab::detail::UnionFind merged(pieces.pieces.size());
+  // A closed manifold that is still not a ball has no defect vertex. In several shells (a small
+  // one where the polycube folds) it goes with the pieces across its smaller shells'
+  // interfaces; in one (turned inside out, a ring) with those across all its interfaces.
+  for (std::size_t p = 0; p < checks.size(); ++p) {
+    if (checks[p].isBall() || !checks[p].defectVertices.empty()) continue;
+    const PieceMesh& mesh = pieces.pieces[p];
+    const std::vector<int> shell = shells(mesh);
+    std::vector<std::size_t> size;
+    for (int s : shell) {
+      if (std::size_t(s) >= size.size()) size.resize(std::size_t(s) + 1, 0);
+      ++size[std::size_t(s)];
+    }
+    const int largest = int(std::max_element(size.begin(), size.end()) - size.begin());
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      if (mesh.triangleTags[f] == FaceTag::Interface && mesh.triangleNeighbours[f] >= 0 &&
+          (size.size() == 1 || shell[f] != largest))
+        merged.unite(int(p), mesh.triangleNeighbours[f]);
+  }
   auto use = [&](int v, int p) {
     if (!defect[std::size_t(v)]) return;
     int& first = firstPiece[std::size_t(v)];
@@ -398,7 +441,11 @@ void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycu
   for (int round = 0; round < kMaxMergeRounds && openPieces(currentChecks) > 0; ++round) {
     const auto groups = mergedGroups(current, currentChecks);
     if (groups.size() == current.pieces.size()) break;  // no open piece meets another
-    current = mapExact(pair, polycube, lattice, decomposition, groups, options);
+    try {
+      current = mapExact(pair, polycube, lattice, decomposition, groups, options);
+    } catch (const GeometryError&) {
+      break;  // these merged pieces cannot be mapped: keep the best so far
+    }
     currentChecks = checkPieces(current);
     ++rounds;
     if (openPieces(currentChecks) < bestOpen) {
@@ -457,7 +504,15 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   exact.interfaces = options.interfaces;
   exact.quadSize = options.quadSize;
   exact.progress = options.progress;
-  Pieces pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
+  Pieces pieces;
+  try {
+    pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
+  } catch (const GeometryError& e) {
+    if (options.skin == SkinMode::Exact) throw;
+    Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
+    resampled.skinFallback = std::string("the exact mapping failed: ") + e.what();
+    return resampled;
+  }
   if (options.skin == SkinMode::Exact && !options.mergeOpenPieces) return pieces;
   std::vector<PieceCheck> found = checkPieces(pieces);
   if (options.mergeOpenPieces)

@@ -102,11 +102,32 @@ OrphanCounts labelOrphans(const std::vector<ClipFragment>& frags,
     for (const auto& [id, p] : decided) groupPiece[id] = p;
     progress = !decided.empty();
   }
+  std::vector<int> left;
   for (int f : orphans) {
     piece[f] = groupPiece[group[f]];
     if (piece[f] < 0) piece[f] = fallback(frags[f]);
-    counts.dropped += piece[f] < 0;
+    if (piece[f] < 0) left.push_back(f);
   }
+  // Still none (no inside cell near, neighbours only across cut-plane edges): the piece of most
+  // labelled neighbours across any edge, in rounds, so the skin keeps no hole.
+  while (!left.empty()) {
+    std::vector<std::pair<int, int>> decided;
+    for (int f : left) {
+      std::map<int, int> votes;
+      around.acrossEdges(f, [&](int g, int, int) {
+        if (piece[g] >= 0) ++votes[piece[g]];
+      });
+      int best = -1, most = 0;
+      for (const auto& [p, n] : votes)
+        if (n > most) best = p, most = n;
+      if (best >= 0) decided.push_back({f, best});
+    }
+    if (decided.empty()) break;
+    for (const auto& [f, p] : decided) piece[f] = p;
+    left.erase(std::remove_if(left.begin(), left.end(), [&](int f) { return piece[f] >= 0; }),
+               left.end());
+  }
+  counts.dropped = left.size();
   return counts;
 }
 

@@ -10,8 +10,11 @@
 /// most of its labelled neighbours across such edges have, in rounds, so groups behind groups
 /// are reached (ties go to the smaller piece). A group bounded by cut-plane edges only (a sliver
 /// on a cut line, a region the cut curve closes) asks @a fallback per fragment: the exact
-/// mapping gives the piece of the inside cell nearest to it. Only the orphans' own
-/// neighbourhoods are visited. Deterministic.
+/// mapping gives the piece of the inside cell nearest to it. Fragments still without a piece
+/// (no inside cell near) take the piece of most labelled neighbours across any edge, in rounds,
+/// so the skin keeps no hole where a neighbour can take it (rockerArm at R = 96); only those with
+/// no labelled fragment reachable are dropped. Only the orphans' own neighbourhoods are visited.
+/// Deterministic.
 
 #include <array>
 #include <cstddef>

@@ -217,12 +217,14 @@ TEST(ExactReal, KittyTetClosesOnceUntangled) {
 // cell): cut as they are, the pieces meeting there do not close. mapSkin() merges each with the
 // pieces it meets there until every piece closes; the skin is still exactly the model's.
 void expectMergedPiecesClose(const std::string& model, const std::string& polycube,
-                             sweep::CutMode mode) {
+                             sweep::CutMode mode, int resolution = 0) {
   const auto m = polyfab::test::sharedData(model), c = polyfab::test::sharedData(polycube);
   if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
   ExactRun r;
   r.pair = vdb::loadPair(m, c);
-  r.polycube = vdb::snapPolycube(r.pair, {});
+  vdb::SnapOptions so;
+  so.resolution = resolution;
+  r.polycube = vdb::snapPolycube(r.pair, so);
   r.lattice = vdb::rasterize(r.polycube);
   sweep::SweepOptions sw;
   sw.mode = mode;
@@ -284,6 +286,13 @@ TEST(ExactMerge, KittyClosesWhereItsPolycubeFolds) {
 TEST(ExactMerge, RockerArmClosesWhereItsPolycubeFolds) {
   expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
                           sweep::CutMode::Paper);
+}
+// At R = 96 the cuts also leave skin fragments with no inside cell near and neighbours across
+// cut planes only (given their neighbours' piece, not dropped), and closed pieces turned inside
+// out or in two shells (no defect vertex: merged with the pieces across their interfaces).
+TEST(ExactMerge, RockerArmOnAFinerLattice) {
+  expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
+                          sweep::CutMode::Paper, 96);
 }
 TEST(ExactMerge, RockerArmMinimalCuts) {
   expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
@@ -394,7 +403,7 @@ TEST(Exact, MapSkinDispatches) {
 namespace {
 
 // Skin auto keeps exact pieces where they all close, and falls back to the lattice resampling,
-// saying why, where they do not (huang2014 kitty: the cut curve crosses itself on two planes).
+// saying why, where they do not (huang2014 kitty at R = 64 with its open cut pieces not merged).
 TEST(ExactAuto, KeepsExactPiecesThatClose) {
   const ExactRun r = run(perturbedExample("l", true, 1), sweep::CutMode::Paper, 1);
   std::vector<mapping::PieceCheck> checks{mapping::PieceCheck()};
