@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <numeric>
 #include <optional>
@@ -171,6 +172,68 @@ std::size_t insertSteinerPoints(Cdt& cdt, const CdtInput& input,
   return points.size();
 }
 
+// Whether segments a-b and c-d cross: their interiors meet at one point that is an endpoint of
+// neither (exact orientations).
+bool cross(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const auto o1 = CGAL::orientation(a, b, c), o2 = CGAL::orientation(a, b, d);
+  const auto o3 = CGAL::orientation(c, d, a), o4 = CGAL::orientation(c, d, b);
+  return o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o1 != o2 && o3 != CGAL::COLLINEAR &&
+         o4 != CGAL::COLLINEAR && o3 != o4;
+}
+
+// Ids of the segments that cross another one, sorted: candidate pairs from a uniform grid of
+// about one segment per cell (each pair tested once, in the cell of the lower-left corner of
+// the overlap of their boxes).
+std::vector<int> crossingSegments(const std::vector<Point>& points,
+                                  const std::vector<std::array<int, 2>>& segments) {
+  std::vector<int> live;
+  for (std::size_t s = 0; s < segments.size(); ++s)
+    if (points[segments[s][0]] != points[segments[s][1]]) live.push_back(int(s));
+  if (live.size() < 2) return {};
+  double x0 = points[segments[live[0]][0]].x(), x1 = x0, y0 = points[segments[live[0]][0]].y(),
+         y1 = y0;
+  for (int s : live)
+    for (int v : segments[s])
+      x0 = std::min(x0, points[v].x()), x1 = std::max(x1, points[v].x()),
+      y0 = std::min(y0, points[v].y()), y1 = std::max(y1, points[v].y());
+  const int n = std::max(1, int(std::sqrt(double(live.size()))));
+  const double w = std::max(x1 - x0, y1 - y0) / n + 1e-300;
+  auto cell = [&](double x, double y) {
+    return std::array<int, 2>{std::min(n - 1, int((x - x0) / w)),
+                              std::min(n - 1, int((y - y0) / w))};
+  };
+  std::vector<std::vector<int>> grid(std::size_t(n) * std::size_t(n));
+  auto box = [&](int s) {
+    const Point &a = points[segments[s][0]], &b = points[segments[s][1]];
+    return std::array<double, 4>{std::min(a.x(), b.x()), std::min(a.y(), b.y()),
+                                 std::max(a.x(), b.x()), std::max(a.y(), b.y())};
+  };
+  for (int s : live) {
+    const auto b = box(s);
+    const auto lo = cell(b[0], b[1]), hi = cell(b[2], b[3]);
+    for (int i = lo[0]; i <= hi[0]; ++i)
+      for (int j = lo[1]; j <= hi[1]; ++j) grid[std::size_t(i) * n + j].push_back(s);
+  }
+  std::vector<std::uint8_t> crossing(segments.size(), 0);
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    const auto& in = grid[c];
+    for (std::size_t i = 0; i < in.size(); ++i)
+      for (std::size_t j = i + 1; j < in.size(); ++j) {
+        const auto a = box(in[i]), b = box(in[j]);
+        if (a[2] < b[0] || b[2] < a[0] || a[3] < b[1] || b[3] < a[1]) continue;
+        const auto home = cell(std::max(a[0], b[0]), std::max(a[1], b[1]));
+        if (std::size_t(home[0]) * n + home[1] != c) continue;  // tested in that cell
+        const auto &s = segments[in[i]], &t = segments[in[j]];
+        if (cross(points[s[0]], points[s[1]], points[t[0]], points[t[1]]))
+          crossing[in[i]] = crossing[in[j]] = 1;
+      }
+  }
+  std::vector<int> out;
+  for (std::size_t s = 0; s < segments.size(); ++s)
+    if (crossing[s]) out.push_back(int(s));
+  return out;
+}
+
 }  // namespace
 
 CdtResult triangulateRegion(const CdtInput& input) {
@@ -198,9 +261,19 @@ CdtResult triangulateRegion(const CdtInput& input) {
       handles[i]->info() = int(i);
   }
   for (std::size_t i = 0; i < input.points.size(); ++i) result.mergedInto[i] = handles[i]->info();
+  // Crossing segments are found first (a failed insertion leaves the triangulation half-made):
+  // only when asked to leave them out, else CGAL's own check throws below.
+  if (input.skipCrossings) result.crossingSegments = crossingSegments(points, input.segments);
   try {
-    for (const auto& s : input.segments)
+    std::size_t next = 0;  // into result.crossingSegments
+    for (std::size_t i = 0; i < input.segments.size(); ++i) {
+      if (next < result.crossingSegments.size() && result.crossingSegments[next] == int(i)) {
+        ++next;
+        continue;
+      }
+      const auto& s = input.segments[i];
       if (handles[s[0]] != handles[s[1]]) cdt.insert_constraint(handles[s[0]], handles[s[1]]);
+    }
   } catch (const Cdt::Intersection_of_constraints_exception&) {
     throw GeometryError("interface boundary crosses itself (" +
                         std::to_string(input.segments.size()) +

@@ -40,6 +40,10 @@ struct CdtInput {
   /// Return every finite triangle with its nesting level (CdtResult::levels) instead of those
   /// inside an odd number of loops; Steiner points then go into every face of level > 0.
   bool allFaces = false;
+  /// Leave out the segments that cross another one (interiors meeting at a point that is an
+  /// endpoint of neither: a folded boundary) instead of throwing; CdtResult::crossingSegments
+  /// lists them. The other segments are all edges of the result.
+  bool skipCrossings = false;
 };
 
 struct CdtResult {
@@ -48,10 +52,12 @@ struct CdtResult {
   std::vector<int> mergedInto;  ///< per input point: the id used for it in triangles
   std::vector<int> levels;      ///< with CdtInput::allFaces: constraints crossed from outside
   std::size_t steinerPoints = 0;
+  std::vector<int> crossingSegments;  ///< with CdtInput::skipCrossings: left out (sorted ids)
 };
 
 /// @brief Triangulate the region bounded by @a input's segments.
-/// @throw GeometryError when two segments cross (the boundary is not a set of simple loops).
+/// @throw GeometryError when two segments cross (the boundary is not a set of simple loops),
+///        unless CdtInput::skipCrossings.
 CdtResult triangulateRegion(const CdtInput& input);
 
 }  // namespace polyfab::mapping::detail

@@ -205,25 +205,28 @@ void numberUsedVertices(const std::vector<ClipVertex>& vertices,
   });
 }
 
-}  // namespace
+void checkBelongs(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
+  if (polycube.points.size() != pair.modelPoints.size())
+    throw InputError("", 0, "the snapped polycube does not belong to this pair",
+                     "snap this pair's polycube");
+}
 
-Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
-                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
-                const std::vector<std::vector<int>>& pieceCuboids, const ExactOptions& options) {
-  report(options, 0.0, "exact skin");
+/// mapExact() on @a untangled, the snapped polycube with its turned elements turned back (same
+/// planes and cells): it does not depend on the pieces, so merge rounds reuse it.
+Pieces mapUntangled(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+                    const detail::Untangled& untangled, const vdbcore::Lattice& lattice,
+                    const sweep::Decomposition& decomposition,
+                    const std::vector<std::vector<int>>& pieceCuboids,
+                    const ExactOptions& options) {
+  report(options, 0.1, "exact skin");
   const int cuboidCount = int(decomposition.cuboids.size());
   const auto groups = detail::pieceGroups(pieceCuboids, cuboidCount);
   const auto pieceOf = detail::pieceOfCuboid(groups, cuboidCount);
   const CellPieces cells(lattice, decomposition, pieceOf);
-  if (polycube.points.size() != pair.modelPoints.size())
-    throw InputError("", 0, "the snapped polycube does not belong to this pair",
-                     "snap this pair's polycube");
 
   std::array<std::vector<double>, 3> planes;
   for (int a = 0; a < 3; ++a)
     planes[a].assign(decomposition.cutPlanes[a].begin(), decomposition.cutPlanes[a].end());
-  // The polycube with the elements snapping turned over turned back (same planes and cells).
-  detail::Untangled untangled = detail::untangle(pair, polycube);
   detail::PlaneClipper clipper(untangled.points, planes);
 
   Pieces pieces;
@@ -330,6 +333,22 @@ Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& p
   return pieces;
 }
 
+detail::Untangled untangled(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+                            const ExactOptions& options) {
+  checkBelongs(pair, polycube);
+  report(options, 0.0, "untangle");
+  return detail::untangle(pair, polycube);
+}
+
+}  // namespace
+
+Pieces mapExact(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
+                const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
+                const std::vector<std::vector<int>>& pieceCuboids, const ExactOptions& options) {
+  return mapUntangled(pair, polycube, untangled(pair, polycube, options), lattice, decomposition,
+                      pieceCuboids, options);
+}
+
 namespace {
 
 std::size_t openPieces(const std::vector<PieceCheck>& checks) {
@@ -420,12 +439,13 @@ std::vector<std::vector<int>> mergedGroups(const Pieces& pieces,
 /// polycube edge, a floor triangle poking out of a reflex corner), the cut curve has no
 /// consistent interface and the pieces meeting there do not close. Each such piece is merged
 /// with the pieces that share its defect vertices and the merged pieces are mapped again, until
-/// every piece closes, nothing more merges or kMaxMergeRounds; the mapping with the fewest open
-/// pieces is kept (the first of equals: the most pieces). The skin stays the model's surface.
+/// every piece closes, nothing more merges or kMaxMergeRounds. Kept only if every piece then
+/// closes (else the cut pieces stay as they are). The skin stays the model's surface.
 constexpr int kMaxMergeRounds = 8;
 void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
-                     const vdbcore::Lattice& lattice, const sweep::Decomposition& decomposition,
-                     const ExactOptions& options, Pieces& pieces, std::vector<PieceCheck>& checks) {
+                     const detail::Untangled& untangled, const vdbcore::Lattice& lattice,
+                     const sweep::Decomposition& decomposition, const ExactOptions& options,
+                     Pieces& pieces, std::vector<PieceCheck>& checks) {
   const std::size_t cut = pieces.pieces.size(), open = openPieces(checks);
   if (open == 0) return;
   int first = -1;
@@ -437,30 +457,31 @@ void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycu
                            checks[std::size_t(first)].describe() + ")";
   Pieces current = pieces;
   std::vector<PieceCheck> currentChecks = checks;
-  std::size_t bestOpen = open, rounds = 0;
+  std::size_t rounds = 0;
   for (int round = 0; round < kMaxMergeRounds && openPieces(currentChecks) > 0; ++round) {
     const auto groups = mergedGroups(current, currentChecks);
     if (groups.size() == current.pieces.size()) break;  // no open piece meets another
     try {
-      current = mapExact(pair, polycube, lattice, decomposition, groups, options);
+      current = mapUntangled(pair, polycube, untangled, lattice, decomposition, groups, options);
     } catch (const GeometryError&) {
-      break;  // these merged pieces cannot be mapped: keep the best so far
+      break;  // these merged pieces cannot be mapped
     }
     currentChecks = checkPieces(current);
     ++rounds;
-    if (openPieces(currentChecks) < bestOpen) {
-      bestOpen = openPieces(currentChecks);
-      pieces = current;
-      checks = currentChecks;
-    }
+  }
+  const bool closed = openPieces(currentChecks) == 0;
+  if (closed) {  // all or nothing: merges that leave a piece open are not kept
+    pieces = std::move(current);
+    checks = std::move(currentChecks);
   }
   pieces.exact.openCutPieces = open;
   pieces.exact.mergeRounds = rounds;
   pieces.exact.mergedPieces = cut - pieces.pieces.size();
-  if (pieces.exact.mergedPieces > 0)
-    pieces.skinMerge =
-        what + "; merged with the pieces they meet there: " + std::to_string(pieces.pieces.size()) +
-        " pieces, " + std::to_string(bestOpen) + " still open";
+  pieces.skinMerge =
+      what + (closed ? "; merged with the pieces they meet there: " +
+                           std::to_string(pieces.pieces.size()) + " closed pieces"
+                     : "; merging them with the pieces they meet there (" + std::to_string(rounds) +
+                           " rounds) did not close them all, so none were merged");
 }
 
 const io::EnumName<SkinMode> kSkinModes[] = {
@@ -505,8 +526,10 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   exact.quadSize = options.quadSize;
   exact.progress = options.progress;
   Pieces pieces;
+  detail::Untangled repaired;
   try {
-    pieces = mapExact(pair, polycube, lattice, decomposition, pieceCuboids, exact);
+    repaired = untangled(pair, polycube, exact);
+    pieces = mapUntangled(pair, polycube, repaired, lattice, decomposition, pieceCuboids, exact);
   } catch (const GeometryError& e) {
     if (options.skin == SkinMode::Exact) throw;
     Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
@@ -516,7 +539,7 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   if (options.skin == SkinMode::Exact && !options.mergeOpenPieces) return pieces;
   std::vector<PieceCheck> found = checkPieces(pieces);
   if (options.mergeOpenPieces)
-    mergeOpenPieces(pair, polycube, lattice, decomposition, exact, pieces, found);
+    mergeOpenPieces(pair, polycube, repaired, lattice, decomposition, exact, pieces, found);
   if (options.skin == SkinMode::Exact) {
     if (checks) *checks = std::move(found);
     return pieces;
@@ -528,8 +551,7 @@ Pieces mapSkin(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& po
   }
   Pieces resampled = mapPieces(pair, polycube, lattice, decomposition, pieceCuboids, options);
   resampled.skinFallback = why;
-  if (pieces.exact.mergeRounds > 0)
-    resampled.skinFallback += " after merging open cut pieces (" + pieces.skinMerge + ")";
+  if (!pieces.skinMerge.empty()) resampled.skinFallback += " (" + pieces.skinMerge + ")";
   return resampled;
 }
 

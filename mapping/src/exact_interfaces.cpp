@@ -297,8 +297,13 @@ class SurfaceInterfaces {
     in.steinerSpacing = spacing(key);
     in.grading = kGrading;
     in.allFaces = true;
+    // Where the skin's cut curve crosses itself or a cut line (a fold of the snapped surface
+    // near the plane), those segments are left out and the rest of the plane triangulated: the
+    // pieces there do not close (mapSkin() merges them), the others on the plane do.
+    in.skipCrossings = true;
     try {
       out.cdt = triangulateRegion(in);
+      out.failed = !out.cdt.crossingSegments.empty();
     } catch (const GeometryError&) {
       // The skin's cut curve crosses a cut line (a folded snapped surface): once more without
       // the lines, which then crack; without a retry left, the plane has no interface.
@@ -316,6 +321,7 @@ class SurfaceInterfaces {
   // Steiner points become vertices and each triangle goes to the pieces on its two sides.
   void mergePlane(const PlaneKey& key, const PlaneTriangulation& plane) {
     mPieces.exact.failedPlanes += plane.failed;
+    mPieces.exact.crossingSegments += plane.cdt.crossingSegments.size();
     if (plane.empty) return;
     const int a = key.first, u = (a + 1) % 3, v = (a + 2) % 3;
     const double value = mPlanes[a][key.second];

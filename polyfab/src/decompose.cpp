@@ -163,8 +163,10 @@ void runStages(Result& r, const Options& o) {
   });
   if (!r.mapped.skinMerge.empty())
     r.warnings.push_back("exact skin: " + r.mapped.skinMerge +
-                         " (the input polycube folds there); give --keep-open (Python: "
-                         "keep_open=True) to keep the cut pieces as they are");
+                         (r.mapped.exact.mergedPieces > 0
+                              ? " (the input polycube folds there); give --keep-open (Python: "
+                                "keep_open=True) to keep the cut pieces as they are"
+                              : std::string(" (the input polycube folds there)")));
   if (!r.mapped.skinFallback.empty())
     r.warnings.push_back("exact skin: " + r.mapped.skinFallback +
                          "; the pieces are the lattice resampling instead (skin auto); give "

@@ -189,6 +189,8 @@ void addPieces(Json& report, const Result& r) {
                                  {"turned_after_untangling", e.turnedAfterUntangling},
                                  {"untangled_vertices", e.untangledVertices},
                                  {"stitched_loops", e.stitchedLoops},
+                                 {"crossing_planes", e.failedPlanes},
+                                 {"crossing_segments", e.crossingSegments},
                                  {"open_cut_pieces", e.openCutPieces},
                                  {"merged_pieces", e.mergedPieces},
                                  {"merge_rounds", e.mergeRounds}};

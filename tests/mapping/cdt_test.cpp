@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "segment_distance.h"
@@ -81,6 +82,74 @@ TEST(Cdt, CrossingBoundariesAreRefused) {
   in.points = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
   in.segments = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};  // a bow tie
   EXPECT_THROW(triangulateRegion(in), polyfab::GeometryError);
+}
+
+// Asked to, the triangulation leaves the crossing segments out (a fold of the skin's cut curve)
+// and keeps every other one as an edge; a brute-force twin of the crossing test (every pair, exact
+// integer cross products) agrees on random segments over an integer grid, where touching,
+// collinear and shared-endpoint pairs are common and do not count.
+TEST(Cdt, CrossingSegmentsAreLeftOutWhenAsked) {
+  CdtInput bowTie;
+  bowTie.points = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+  bowTie.segments = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  bowTie.skipCrossings = true;
+  EXPECT_EQ(triangulateRegion(bowTie).crossingSegments, (std::vector<int>{0, 2}));
+
+  std::mt19937 rng(5);
+  std::size_t crossings = 0;
+  for (int round = 0; round < 200; ++round) {
+    CdtInput in;
+    in.skipCrossings = true;
+    in.allFaces = true;
+    const int n = 4 + int(rng() % 40);
+    for (int i = 0; i < n; ++i) in.points.emplace_back(double(rng() % 12), double(rng() % 12));
+    for (int i = 0; i < n; ++i) in.segments.push_back({int(rng() % n), int(rng() % n)});
+    std::vector<int> twin;
+    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const double c = (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+      return (c > 0) - (c < 0);
+    };
+    for (std::size_t s = 0; s < in.segments.size(); ++s)
+      for (std::size_t t = 0; t < in.segments.size(); ++t) {
+        const auto &a = in.points[in.segments[s][0]], &b = in.points[in.segments[s][1]];
+        const auto &c = in.points[in.segments[t][0]], &d = in.points[in.segments[t][1]];
+        const int o1 = cross(a, b, c), o2 = cross(a, b, d), o3 = cross(c, d, a),
+                  o4 = cross(c, d, b);
+        if (s != t && o1 * o2 == -1 && o3 * o4 == -1) {
+          twin.push_back(int(s));
+          break;
+        }
+      }
+    SCOPED_TRACE("round " + std::to_string(round));
+    CdtResult r;
+    ASSERT_NO_THROW(r = triangulateRegion(in));
+    EXPECT_EQ(r.crossingSegments, twin);
+    crossings += twin.size();
+    // Every segment left in is an edge of the triangulation (split at the points on it).
+    std::set<std::pair<int, int>> edges;
+    for (const auto& t : r.triangles)
+      for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    for (std::size_t s = 0; s < in.segments.size(); ++s) {
+      if (std::binary_search(twin.begin(), twin.end(), int(s))) continue;
+      const int u = r.mergedInto[in.segments[s][0]], v = r.mergedInto[in.segments[s][1]];
+      if (u == v) continue;
+      // Points on the segment's interior split it: walk from u to v along collinear points.
+      std::vector<std::pair<double, int>> on;
+      const Eigen::Vector2d a = in.points[u], b = in.points[v];
+      for (std::size_t i = 0; i < in.points.size(); ++i) {
+        if (r.mergedInto[i] != int(i)) continue;
+        const Eigen::Vector2d& p = in.points[i];
+        if (cross(a, b, p) != 0) continue;
+        const double t = (p - a).dot(b - a) / (b - a).squaredNorm();
+        if (t >= 0 && t <= 1) on.push_back({t, int(i)});
+      }
+      std::sort(on.begin(), on.end());
+      for (std::size_t i = 0; i + 1 < on.size(); ++i)
+        EXPECT_TRUE(edges.count(std::minmax(on[i].second, on[i + 1].second)))
+            << "segment " << s << " is not an edge";
+    }
+  }
+  EXPECT_GT(crossings, 100u);  // the rounds do cross
 }
 
 // A square of side 64 h with its boundary at spacing h, minus a square hole.

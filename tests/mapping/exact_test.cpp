@@ -294,6 +294,43 @@ TEST(ExactMerge, RockerArmOnAFinerLattice) {
   expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
                           sweep::CutMode::Paper, 96);
 }
+// rockerArm at R = 96 with local cuts: the merged piece closes around the model's hole (a closed
+// surface of genus 2), so merging cannot close every piece. Then nothing is merged: exact keeps
+// the cut pieces, auto resamples them, and both say so.
+TEST(ExactMerge, MergesThatDoNotCloseEveryPieceAreNotKept) {
+  const auto m = polyfab::test::sharedData("huang2014/rockerArm/orig.obj"),
+             c = polyfab::test::sharedData("huang2014/rockerArm/polycube.obj");
+  if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/huang2014/rockerArm is absent";
+  ExactRun r;
+  r.pair = vdb::loadPair(m, c);
+  vdb::SnapOptions so;
+  so.resolution = 96;
+  r.polycube = vdb::snapPolycube(r.pair, so);
+  r.lattice = vdb::rasterize(r.polycube);
+  sweep::SweepOptions sw;
+  sw.mode = sweep::CutMode::Local;
+  r.decomposition = sweep::decompose(r.lattice, sw);
+  mapping::MappingOptions exact;
+  exact.skin = mapping::SkinMode::Exact;
+  std::vector<mapping::PieceCheck> checks;
+  r.pieces = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, exact, &checks);
+  ASSERT_EQ(checks.size(), r.pieces.pieces.size());
+  if (mapping::checkPieces(r.pieces).size() ==
+      std::size_t(
+          std::count_if(checks.begin(), checks.end(), [](const auto& k) { return k.isBall(); }))) {
+    EXPECT_GT(r.pieces.exact.mergedPieces, 0u);  // merging has learnt to close it
+    return;
+  }
+  EXPECT_EQ(r.pieces.pieces.size(), r.decomposition.cuboids.size());
+  EXPECT_EQ(r.pieces.exact.mergedPieces, 0u);
+  EXPECT_GT(r.pieces.exact.mergeRounds, 0u);
+  EXPECT_GT(r.pieces.exact.openCutPieces, 0u);
+  EXPECT_NE(r.pieces.skinMerge.find("none were merged"), std::string::npos) << r.pieces.skinMerge;
+  const Pieces chosen = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, {});
+  EXPECT_EQ(chosen.skin, mapping::SkinMode::Lattice);
+  EXPECT_EQ(chosen.pieces.size(), r.decomposition.cuboids.size());
+  EXPECT_NE(chosen.skinFallback.find("none were merged"), std::string::npos) << chosen.skinFallback;
+}
 TEST(ExactMerge, RockerArmMinimalCuts) {
   expectMergedPiecesClose("huang2014/rockerArm/orig.obj", "huang2014/rockerArm/polycube.obj",
                           sweep::CutMode::Minimal);

@@ -88,9 +88,10 @@ struct ExactStats {
   /// around them), and those of them no piece could take (dropped).
   std::size_t unlabelled = 0, dropped = 0;
   std::size_t steinerPoints = 0;  ///< interior points of surface-pair interfaces
-  /// Surface pairs: triangulations refused because the cut curve crossed a cut line (each
-  /// retried once without the cut lines, which then crack; twice = no interface there).
-  std::size_t failedPlanes = 0;
+  /// Surface pairs: plane triangulations where the cut curve crossed itself or a cut line (a
+  /// fold of the snapped surface near the plane): the crossing segments (crossingSegments) are
+  /// left out and the rest triangulated, so only the pieces there stay open.
+  std::size_t failedPlanes = 0, crossingSegments = 0;
   /// Polycube charted triangles and tets turned over (or flat) by snapping, before and after
   /// the exact mapping moved vertices within their planes to turn them back (untangle.h).
   std::size_t turnedElements = 0, turnedAfterUntangling = 0;
@@ -121,9 +122,10 @@ struct Pieces {
   /// Set by mapSkin() in SkinMode::Auto when the exact pieces could not stand and the lattice
   /// resampling was used instead: why (e.g. "3 of 15 exact pieces are not closed balls ...").
   std::string skinFallback;
-  /// Set by mapSkin() when cut pieces that did not close were merged with their neighbours:
-  /// which, and what they became (e.g. "5 of 15 cut pieces did not close (first: piece 6: ...);
-  /// merged with the pieces they meet there, 11 pieces").
+  /// Set by mapSkin() when cut pieces did not close and were merged with their neighbours: which,
+  /// and what they became (e.g. "5 of 15 cut pieces did not close (first: piece 6: ...); merged
+  /// with the pieces they meet there: 11 closed pieces"), or that merging closed not all of them
+  /// (then none are merged).
   std::string skinMerge;
 };
 
