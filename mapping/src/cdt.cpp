@@ -236,20 +236,22 @@ std::vector<int> crossingSegments(const std::vector<Point>& points,
 
 }  // namespace
 
-CdtResult triangulateRegion(const CdtInput& input) {
+namespace {
+
+// triangulateRegion() without the segments @a skipped (sorted ids).
+CdtResult triangulate(const CdtInput& input, const std::vector<Point>& points,
+                      const std::vector<int>& skipped) {
   CdtResult result;
   result.points = input.points;
   result.mergedInto.resize(input.points.size());
+  result.crossingSegments = skipped;
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles(input.points.size());
   // In Hilbert order, each located from the last (in id order a walk crosses the plane).
-  std::vector<Point> points;
-  points.reserve(input.points.size());
-  for (const auto& p : input.points) points.emplace_back(p.x(), p.y());
   std::vector<std::ptrdiff_t> order(points.size());
   std::iota(order.begin(), order.end(), 0);
   CGAL::hilbert_sort(order.begin(), order.end(),
-                     CGAL::Spatial_sort_traits_adapter_2<K, Point*>(points.data()),
+                     CGAL::Spatial_sort_traits_adapter_2<K, const Point*>(points.data()),
                      CGAL::Hilbert_sort_median_policy());
   Cdt::Face_handle hint;
   for (const std::ptrdiff_t i : order) {
@@ -261,13 +263,10 @@ CdtResult triangulateRegion(const CdtInput& input) {
       handles[i]->info() = int(i);
   }
   for (std::size_t i = 0; i < input.points.size(); ++i) result.mergedInto[i] = handles[i]->info();
-  // Crossing segments are found first (a failed insertion leaves the triangulation half-made):
-  // only when asked to leave them out, else CGAL's own check throws below.
-  if (input.skipCrossings) result.crossingSegments = crossingSegments(points, input.segments);
   try {
-    std::size_t next = 0;  // into result.crossingSegments
+    std::size_t next = 0;  // into skipped
     for (std::size_t i = 0; i < input.segments.size(); ++i) {
-      if (next < result.crossingSegments.size() && result.crossingSegments[next] == int(i)) {
+      if (next < skipped.size() && skipped[next] == int(i)) {
         ++next;
         continue;
       }
@@ -289,6 +288,22 @@ CdtResult triangulateRegion(const CdtInput& input) {
       if (input.allFaces) result.levels.push_back(f->info());
     }
   return result;
+}
+
+}  // namespace
+
+CdtResult triangulateRegion(const CdtInput& input) {
+  std::vector<Point> points;
+  points.reserve(input.points.size());
+  for (const auto& p : input.points) points.emplace_back(p.x(), p.y());
+  try {
+    return triangulate(input, points, {});
+  } catch (const GeometryError&) {
+    // CGAL refused a crossing (its triangulation is then half-made): once more without the
+    // crossing segments, found only now (most boundaries have none).
+    if (!input.skipCrossings) throw;
+    return triangulate(input, points, crossingSegments(points, input.segments));
+  }
 }
 
 }  // namespace polyfab::mapping::detail

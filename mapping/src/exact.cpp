@@ -455,12 +455,13 @@ void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycu
                            " cut pieces did not close (first: piece " +
                            std::to_string(pieces.pieces[std::size_t(first)].id) + ": " +
                            checks[std::size_t(first)].describe() + ")";
-  Pieces current = pieces;
-  std::vector<PieceCheck> currentChecks = checks;
+  Pieces current;  // the last merged mapping (none yet: the cut pieces)
+  std::vector<PieceCheck> currentChecks;
   std::size_t rounds = 0;
-  for (int round = 0; round < kMaxMergeRounds && openPieces(currentChecks) > 0; ++round) {
-    const auto groups = mergedGroups(current, currentChecks);
-    if (groups.size() == current.pieces.size()) break;  // no open piece meets another
+  for (int round = 0; round < kMaxMergeRounds; ++round) {
+    const Pieces& last = rounds > 0 ? current : pieces;
+    const auto groups = mergedGroups(last, rounds > 0 ? currentChecks : checks);
+    if (groups.size() == last.pieces.size()) break;  // no open piece meets another
     try {
       current = mapUntangled(pair, polycube, untangled, lattice, decomposition, groups, options);
     } catch (const GeometryError&) {
@@ -468,8 +469,9 @@ void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycu
     }
     currentChecks = checkPieces(current);
     ++rounds;
+    if (openPieces(currentChecks) == 0) break;
   }
-  const bool closed = openPieces(currentChecks) == 0;
+  const bool closed = rounds > 0 && openPieces(currentChecks) == 0;
   if (closed) {  // all or nothing: merges that leave a piece open are not kept
     pieces = std::move(current);
     checks = std::move(currentChecks);
