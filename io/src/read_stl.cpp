@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 
@@ -15,73 +16,24 @@ namespace polyfab::io::detail {
 namespace {
 
 /// Welds corners with bit-identical coordinates (+0 and -0 alike) into one vertex, numbered in
-/// order of first use: the same file always gives the same mesh. An open-addressing table of
-/// vertex indices (no allocation per vertex), kept at most half full.
+/// order of first use: the same file always gives the same mesh. Keyed by the coordinates' bits
+/// (Word: std::uint32_t for a binary file's floats, which double holds exactly, std::uint64_t
+/// for ASCII's doubles). An open-addressing table kept at most half full whose slots hold the
+/// key beside its vertex, so a lookup reads one slot, not a slot and the vertex it names;
+/// behind it a small table of recent corners that stays in the first-level cache (neighbouring
+/// triangles share corners). The caller keeps the vertices: add() numbers a new one @a count,
+/// the number it has so far.
+template <class Word>
 class Welder {
  public:
+  using Key = std::array<Word, 3>;
   explicit Welder(std::size_t triangles) {
-    std::size_t slots = 1024;
-    while (slots < std::min<std::size_t>(triangles, std::size_t(1) << 26)) slots *= 2;
-    mSlots.assign(slots, -1);
-  }
-  int add(Eigen::Vector3d p, Mesh& mesh) {
-    p += Eigen::Vector3d::Zero();  // -0 becomes +0
-    if (2 * (mesh.points.size() + 1) > mSlots.size()) grow(mesh);
-    const std::size_t mask = mSlots.size() - 1;
-    for (std::size_t i = hash(p) & mask;; i = (i + 1) & mask) {
-      const int v = mSlots[i];
-      if (v < 0) {
-        mSlots[i] = static_cast<int>(mesh.points.size());
-        mesh.points.push_back(p);
-        return mSlots[i];
-      }
-      if (same(mesh.points[std::size_t(v)], p)) return v;
-    }
-  }
-
- private:
-  static bool same(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    std::uint64_t x[3], y[3];  // word by word: a call of memcmp cost more than the test
-    std::memcpy(x, a.data(), sizeof x);
-    std::memcpy(y, b.data(), sizeof y);
-    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
-  }
-  static std::size_t hash(const Eigen::Vector3d& p) {
-    std::uint64_t bits[3];
-    std::memcpy(bits, p.data(), sizeof bits);
-    std::uint64_t h = bits[0] * 0x9E3779B97F4A7C15ull;
-    h = (h ^ (h >> 29) ^ bits[1]) * 0xBF58476D1CE4E5B9ull;
-    h = (h ^ (h >> 32) ^ bits[2]) * 0x94D049BB133111EBull;
-    return std::size_t(h ^ (h >> 31));
-  }
-  void grow(const Mesh& mesh) {
-    mSlots.assign(mSlots.size() * 2, -1);
-    const std::size_t mask = mSlots.size() - 1;
-    for (std::size_t v = 0; v < mesh.points.size(); ++v) {
-      std::size_t i = hash(mesh.points[v]) & mask;
-      while (mSlots[i] >= 0) i = (i + 1) & mask;
-      mSlots[i] = static_cast<int>(v);
-    }
-  }
-  std::vector<int> mSlots;
-};
-
-/// The Welder of binary corners, keyed by their floats' bits (-0 as +0; float to double is
-/// exact, so the same vertices in the same order): a slot holds its key beside its vertex, so
-/// a lookup reads one slot instead of a slot and the vertex it names. The caller keeps the
-/// vertices (points or keys): add() numbers a new one @a count, the number it has so far.
-class FloatWelder {
- public:
-  using Key = std::array<std::uint32_t, 3>;
-  explicit FloatWelder(std::size_t triangles) {
     std::size_t slots = 1024;
     while (slots < std::min<std::size_t>(triangles, std::size_t(1) << 26)) slots *= 2;
     mSlots.assign(slots, Slot{});
   }
   int add(const Key& key, std::size_t count) {
     const std::size_t h = hash(key);
-    // Neighbouring triangles of a file share corners: the recent ones are looked up in a
-    // small table that stays in the first-level cache before the large one (a cache miss).
     Slot& recent = mRecent[h & (kRecent - 1)];
     if (recent.vertex >= 0 && same(recent.key, key)) return recent.vertex;
     if (2 * (count + 1) > mSlots.size()) grow();
@@ -99,11 +51,29 @@ class FloatWelder {
       }
     }
   }
-  /// The point of @a key.
+  /// add(), appending the point of a new key to @a points.
+  int add(const Key& key, std::vector<Eigen::Vector3d>& points) {
+    const int v = add(key, points.size());
+    if (std::size_t(v) == points.size()) points.push_back(point(key));
+    return v;
+  }
+  static Key key(Eigen::Vector3d p) {
+    static_assert(sizeof(Word) == sizeof(double));
+    p += Eigen::Vector3d::Zero();  // -0 becomes +0
+    Key k;
+    std::memcpy(k.data(), p.data(), sizeof k);
+    return k;
+  }
   static Eigen::Vector3d point(const Key& key) {
-    std::array<float, 3> f;
-    std::memcpy(f.data(), key.data(), sizeof f);
-    return Eigen::Vector3d(f[0], f[1], f[2]);
+    if constexpr (sizeof(Word) == sizeof(float)) {
+      std::array<float, 3> f;
+      std::memcpy(f.data(), key.data(), sizeof f);
+      return Eigen::Vector3d(f[0], f[1], f[2]);
+    } else {
+      Eigen::Vector3d p;
+      std::memcpy(p.data(), key.data(), sizeof key);
+      return p;
+    }
   }
 
  private:
@@ -112,14 +82,21 @@ class FloatWelder {
     int vertex = -1;
   };
   static constexpr std::size_t kRecent = 1024;
-  // Word by word: std::array's == called memcmp here, 30% of the read.
+  // Word by word: std::array's == (and a memcmp) called memcmp here, 30% of the read.
   static bool same(const Key& a, const Key& b) {
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
   }
   static std::size_t hash(const Key& k) {
-    std::uint64_t h = (std::uint64_t(k[0]) << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
-    h = (h ^ (h >> 29) ^ k[2]) * 0xBF58476D1CE4E5B9ull;
-    return std::size_t(h ^ (h >> 32));
+    if constexpr (sizeof(Word) == sizeof(float)) {
+      std::uint64_t h = (std::uint64_t(k[0]) << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
+      h = (h ^ (h >> 29) ^ k[2]) * 0xBF58476D1CE4E5B9ull;
+      return std::size_t(h ^ (h >> 32));
+    } else {
+      std::uint64_t h = k[0] * 0x9E3779B97F4A7C15ull;
+      h = (h ^ (h >> 29) ^ k[1]) * 0xBF58476D1CE4E5B9ull;
+      h = (h ^ (h >> 32) ^ k[2]) * 0x94D049BB133111EBull;
+      return std::size_t(h ^ (h >> 31));
+    }
   }
   void grow() {
     std::vector<Slot> old(mSlots.size() * 2);
@@ -135,6 +112,8 @@ class FloatWelder {
   std::vector<Slot> mSlots;
   std::array<Slot, kRecent> mRecent{};
 };
+using FloatWelder = Welder<std::uint32_t>;   // binary files
+using DoubleWelder = Welder<std::uint64_t>;  // ASCII files
 
 // The key of corner k of triangle t (FloatWelder), or false if a coordinate is not finite.
 bool corner(std::string_view data, std::uint64_t t, int k, FloatWelder::Key& key) {
@@ -169,9 +148,7 @@ Mesh readBinaryInOnePass(std::string_view data, const std::string& file, std::ui
     std::array<int, 3> face;
     for (int k = 0; k < 3; ++k) {
       if (!corner(data, t, k, key)) nonFinite(file, t, std::uint64_t(k));
-      const int v = welder.add(key, mesh.points.size());
-      if (std::size_t(v) == mesh.points.size()) mesh.points.push_back(FloatWelder::point(key));
-      face[std::size_t(k)] = v;
+      face[std::size_t(k)] = welder.add(key, mesh.points);
     }
     mesh.faces.push_back(face);
   }
@@ -224,11 +201,8 @@ Mesh readBinaryStl(std::string_view data, const std::string& file, std::uint64_t
   std::vector<std::vector<int>> global(blocks.size());  // per block: its vertex -> the mesh's
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     global[b].reserve(blocks[b].vertices.size());
-    for (const FloatWelder::Key& key : blocks[b].vertices) {
-      const int v = welder.add(key, mesh.points.size());
-      if (std::size_t(v) == mesh.points.size()) mesh.points.push_back(FloatWelder::point(key));
-      global[b].push_back(v);
-    }
+    for (const FloatWelder::Key& key : blocks[b].vertices)
+      global[b].push_back(welder.add(key, mesh.points));
     blocks[b].vertices = {};
   }
   mesh.faces.assignUniform(count, 3);
@@ -264,7 +238,7 @@ void expectWord(Scanner& s, std::string_view word) {
 Mesh readAscii(std::string_view data, const std::string& file) {
   Scanner s(file, data, false);
   Mesh mesh;
-  Welder welder(data.size() / 200);
+  DoubleWelder welder(data.size() / 200);
   bool inSolid = false, any = false;
   while (true) {
     const std::string_view key = s.next();
@@ -293,7 +267,7 @@ Mesh readAscii(std::string_view data, const std::string& file) {
       std::array<int, 3> face;
       for (int& v : face) {
         expectWord(s, "vertex");
-        v = welder.add(s.readPoint(), mesh);
+        v = welder.add(DoubleWelder::key(s.readPoint()), mesh.points);
       }
       expectWord(s, "endloop");
       expectWord(s, "endfacet");

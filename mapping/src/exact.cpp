@@ -205,12 +205,6 @@ void numberUsedVertices(const std::vector<ClipVertex>& vertices,
   });
 }
 
-void checkBelongs(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube) {
-  if (polycube.points.size() != pair.modelPoints.size())
-    throw InputError("", 0, "the snapped polycube does not belong to this pair",
-                     "snap this pair's polycube");
-}
-
 /// mapExact() on @a untangled, the snapped polycube with its turned elements turned back (same
 /// planes and cells): it does not depend on the pieces, so merge rounds reuse it.
 Pieces mapUntangled(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
@@ -335,7 +329,9 @@ Pieces mapUntangled(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycub
 
 detail::Untangled untangled(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycube& polycube,
                             const ExactOptions& options) {
-  checkBelongs(pair, polycube);
+  if (polycube.points.size() != pair.modelPoints.size())
+    throw InputError("", 0, "the snapped polycube does not belong to this pair",
+                     "snap this pair's polycube");
   report(options, 0.0, "untangle");
   return detail::untangle(pair, polycube);
 }
@@ -354,6 +350,13 @@ namespace {
 std::size_t openPieces(const std::vector<PieceCheck>& checks) {
   return std::size_t(
       std::count_if(checks.begin(), checks.end(), [](const PieceCheck& c) { return !c.isBall(); }));
+}
+
+/// The first piece that is not a ball (-1: none).
+int firstOpen(const std::vector<PieceCheck>& checks) {
+  const auto it =
+      std::find_if(checks.begin(), checks.end(), [](const PieceCheck& c) { return !c.isBall(); });
+  return it == checks.end() ? -1 : int(it - checks.begin());
 }
 
 /// Shell (connected component through shared vertices) of each triangle of @a mesh, numbered
@@ -397,11 +400,9 @@ std::vector<std::vector<int>> mergedGroups(const Pieces& pieces,
     if (checks[p].isBall() || !checks[p].defectVertices.empty()) continue;
     const PieceMesh& mesh = pieces.pieces[p];
     const std::vector<int> shell = shells(mesh);
-    std::vector<std::size_t> size;
-    for (int s : shell) {
-      if (std::size_t(s) >= size.size()) size.resize(std::size_t(s) + 1, 0);
-      ++size[std::size_t(s)];
-    }
+    std::vector<std::size_t> size(
+        shell.empty() ? 0 : std::size_t(*std::max_element(shell.begin(), shell.end())) + 1, 0);
+    for (int s : shell) ++size[std::size_t(s)];
     const int largest = int(std::max_element(size.begin(), size.end()) - size.begin());
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
       if (mesh.triangleTags[f] == FaceTag::Interface && mesh.triangleNeighbours[f] >= 0 &&
@@ -448,9 +449,7 @@ void mergeOpenPieces(const vdbcore::MeshPair& pair, const vdbcore::SnappedPolycu
                      Pieces& pieces, std::vector<PieceCheck>& checks) {
   const std::size_t cut = pieces.pieces.size(), open = openPieces(checks);
   if (open == 0) return;
-  int first = -1;
-  for (std::size_t i = 0; i < checks.size() && first < 0; ++i)
-    if (!checks[i].isBall()) first = int(i);
+  const int first = firstOpen(checks);
   const std::string what = std::to_string(open) + " of " + std::to_string(cut) +
                            " cut pieces did not close (first: piece " +
                            std::to_string(pieces.pieces[std::size_t(first)].id) + ": " +
@@ -493,16 +492,12 @@ const io::EnumName<SkinMode> kSkinModes[] = {
 /// skin fragments the exact mapping could not give to any piece (those with no inside cell at
 /// their place that went to a neighbour's piece are fine once every piece closes).
 std::string exactDefects(const Pieces& pieces, const std::vector<PieceCheck>& checks) {
-  std::size_t open = 0;
-  int first = -1;
-  for (std::size_t i = 0; i < checks.size(); ++i)
-    if (!checks[i].isBall()) {
-      if (open++ == 0) first = pieces.pieces[i].id;
-    }
+  const std::size_t open = openPieces(checks);
   std::string why;
   if (open > 0)
     why = std::to_string(open) + " of " + std::to_string(checks.size()) +
-          " exact pieces are not closed balls (first: piece " + std::to_string(first) + ")";
+          " exact pieces are not closed balls (first: piece " +
+          std::to_string(pieces.pieces[std::size_t(firstOpen(checks))].id) + ")";
   if (pieces.exact.dropped > 0)
     why += std::string(why.empty() ? "" : ", ") + std::to_string(pieces.exact.dropped) +
            " skin fragments have no piece";

@@ -305,8 +305,8 @@ class SurfaceInterfaces {
       out.cdt = triangulateRegion(in);
       out.failed = !out.cdt.crossingSegments.empty();
     } catch (const GeometryError&) {
-      // The skin's cut curve crosses a cut line (a folded snapped surface): once more without
-      // the lines, which then crack; without a retry left, the plane has no interface.
+      // CGAL refused the plane even without its crossing segments (no such input is known): once
+      // more without the cut lines, which then crack; without a retry left, no interface.
       if (!retry) return PlaneTriangulation{{}, {}, 1, true};
       std::set<std::array<int, 2>> skinOnly;
       for (const auto& e : segments)

@@ -43,6 +43,14 @@ class FragmentsAround {
   polyfab::detail::Rows<int> mAround;
 };
 
+// The piece with most votes (piece -> votes; ties go to the smaller piece), -1 for none.
+int mostVoted(const std::map<int, int>& votes) {
+  int best = -1, most = 0;
+  for (const auto& [p, n] : votes)
+    if (n > most) best = p, most = n;
+  return best;
+}
+
 }  // namespace
 
 OrphanCounts labelOrphans(const std::vector<ClipFragment>& frags,
@@ -94,10 +102,7 @@ OrphanCounts labelOrphans(const std::vector<ClipFragment>& frags,
           const int p = it == group.end() ? piece[g] : groupPiece[it->second];
           if (p >= 0 && (it == group.end() || it->second != int(id))) ++votes[p];
         });
-      int best = -1, most = 0;
-      for (const auto& [p, n] : votes)
-        if (n > most) best = p, most = n;
-      if (best >= 0) decided.push_back({int(id), best});
+      if (const int best = mostVoted(votes); best >= 0) decided.push_back({int(id), best});
     }
     for (const auto& [id, p] : decided) groupPiece[id] = p;
     progress = !decided.empty();
@@ -117,10 +122,7 @@ OrphanCounts labelOrphans(const std::vector<ClipFragment>& frags,
       around.acrossEdges(f, [&](int g, int, int) {
         if (piece[g] >= 0) ++votes[piece[g]];
       });
-      int best = -1, most = 0;
-      for (const auto& [p, n] : votes)
-        if (n > most) best = p, most = n;
-      if (best >= 0) decided.push_back({f, best});
+      if (const int best = mostVoted(votes); best >= 0) decided.push_back({f, best});
     }
     if (decided.empty()) break;
     for (const auto& [f, p] : decided) piece[f] = p;

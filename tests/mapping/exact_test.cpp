@@ -36,9 +36,8 @@ struct ExactRun {
   Pieces pieces;
 };
 
-ExactRun run(vdb::MeshPair pair, sweep::CutMode mode, double scale,
-             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth,
-             int resolution = 0) {
+// The pair snapped, rasterized and decomposed (no pieces yet).
+ExactRun decomposed(vdb::MeshPair pair, sweep::CutMode mode, double scale, int resolution = 0) {
   ExactRun r;
   r.pair = std::move(pair);
   vdb::SnapOptions so;
@@ -49,6 +48,13 @@ ExactRun run(vdb::MeshPair pair, sweep::CutMode mode, double scale,
   sweep::SweepOptions sw;
   sw.mode = mode;
   r.decomposition = sweep::decompose(r.lattice, sw);
+  return r;
+}
+
+ExactRun run(vdb::MeshPair pair, sweep::CutMode mode, double scale,
+             mapping::InterfaceMode interfaces = mapping::InterfaceMode::Smooth,
+             int resolution = 0) {
+  ExactRun r = decomposed(std::move(pair), mode, scale, resolution);
   mapping::ExactOptions eo;
   eo.interfaces = interfaces;
   r.pieces = mapping::mapExact(r.pair, r.polycube, r.lattice, r.decomposition, {}, eo);
@@ -220,15 +226,7 @@ void expectMergedPiecesClose(const std::string& model, const std::string& polycu
                              sweep::CutMode mode, int resolution = 0) {
   const auto m = polyfab::test::sharedData(model), c = polyfab::test::sharedData(polycube);
   if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/" << model << " is absent; skipped";
-  ExactRun r;
-  r.pair = vdb::loadPair(m, c);
-  vdb::SnapOptions so;
-  so.resolution = resolution;
-  r.polycube = vdb::snapPolycube(r.pair, so);
-  r.lattice = vdb::rasterize(r.polycube);
-  sweep::SweepOptions sw;
-  sw.mode = mode;
-  r.decomposition = sweep::decompose(r.lattice, sw);
+  ExactRun r = decomposed(vdb::loadPair(m, c), mode, 0, resolution);
   mapping::MappingOptions keep;
   keep.skin = mapping::SkinMode::Exact;
   keep.mergeOpenPieces = false;
@@ -301,23 +299,13 @@ TEST(ExactMerge, MergesThatDoNotCloseEveryPieceAreNotKept) {
   const auto m = polyfab::test::sharedData("huang2014/rockerArm/orig.obj"),
              c = polyfab::test::sharedData("huang2014/rockerArm/polycube.obj");
   if (m.empty() || c.empty()) GTEST_SKIP() << "../shared/data/huang2014/rockerArm is absent";
-  ExactRun r;
-  r.pair = vdb::loadPair(m, c);
-  vdb::SnapOptions so;
-  so.resolution = 96;
-  r.polycube = vdb::snapPolycube(r.pair, so);
-  r.lattice = vdb::rasterize(r.polycube);
-  sweep::SweepOptions sw;
-  sw.mode = sweep::CutMode::Local;
-  r.decomposition = sweep::decompose(r.lattice, sw);
+  ExactRun r = decomposed(vdb::loadPair(m, c), sweep::CutMode::Local, 0, 96);
   mapping::MappingOptions exact;
   exact.skin = mapping::SkinMode::Exact;
   std::vector<mapping::PieceCheck> checks;
   r.pieces = mapping::mapSkin(r.pair, r.polycube, r.lattice, r.decomposition, {}, exact, &checks);
   ASSERT_EQ(checks.size(), r.pieces.pieces.size());
-  if (mapping::checkPieces(r.pieces).size() ==
-      std::size_t(
-          std::count_if(checks.begin(), checks.end(), [](const auto& k) { return k.isBall(); }))) {
+  if (std::all_of(checks.begin(), checks.end(), [](const auto& k) { return k.isBall(); })) {
     EXPECT_GT(r.pieces.exact.mergedPieces, 0u);  // merging has learnt to close it
     return;
   }
